@@ -1,0 +1,12 @@
+# Examples build in-tree and, unchanged, against the installed package (see examples/standalone).
+file(GLOB GRASPKIT_EXAMPLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${GRASPKIT_EXAMPLE_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE graspkit::graspkit graspkit::parallel)
+  if(TARGET graspkit::io)
+    target_link_libraries(${name} PRIVATE graspkit::io)
+  endif()
+  target_compile_definitions(${name} PRIVATE GRASPKIT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  graspkit_own_target_flags(${name})
+endforeach()

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# The whole test suite: warnings-as-errors build + ctest, install + standalone example,
+# benchmark smoke run, then the tests again under AddressSanitizer + UndefinedBehaviorSanitizer.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install_deps.sh
+jobs=${GRASPKIT_JOBS:-2}
+start=$(date +%s)
+
+echo "=== [1/4] Release build (-Werror) + ctest"
+cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DGRASPKIT_WARNINGS_AS_ERRORS=ON \
+      -DCMAKE_INSTALL_PREFIX="$PWD/build/prefix" >/dev/null
+cmake --build build/release -j "$jobs"
+ctest --test-dir build/release -j "$jobs" --output-on-failure --timeout 900
+
+echo "=== [2/4] install + example built against the installed package"
+cmake --install build/release >/dev/null
+cmake -S examples/standalone -B build/standalone -DCMAKE_PREFIX_PATH="$PWD/build/prefix" \
+      -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build/standalone -j "$jobs"
+./build/standalone/01_force_closure >/dev/null
+
+echo "=== [3/4] benchmark smoke run"
+for b in build/release/benchmarks/*_benchmark; do
+  [[ -x "$b" ]] || continue
+  echo "--- $b"
+  "$b" --benchmark_min_time=0.001 >/dev/null
+done
+
+echo "=== [4/4] ASan + UBSan build + ctest"
+cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
+      -DGRASPKIT_SANITIZE=ON -DGRASPKIT_WARNINGS_AS_ERRORS=ON -DGRASPKIT_BUILD_BENCHMARKS=OFF \
+      -DGRASPKIT_BUILD_EXAMPLES=OFF -DGRASPKIT_INSTALL=OFF >/dev/null
+cmake --build build/asan -j "$jobs"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build/asan -j "$jobs" --output-on-failure --timeout 1800
+
+echo "=== all green in $(( $(date +%s) - start )) s"
