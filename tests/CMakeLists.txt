@@ -4,6 +4,7 @@ include(GoogleTest)
 
 # Every tests/*_test.cpp is one executable; files ending in _cgal_test.cpp also need CGAL + GMP.
 file(GLOB GRASPKIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 find_package(CGAL QUIET)
 
 foreach(src ${GRASPKIT_TEST_SOURCES})

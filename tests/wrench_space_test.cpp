@@ -178,6 +178,21 @@ TEST(WrenchSpace, EpsilonMonotoneInFrictionAndApproximationQhull) {
   }
 }
 
+TEST(WrenchSpace, LinfOfThreeHardContactsHasOnlyVerticesQhull) {
+  // docs/mechanics.md: the sum of 3 polygons in independent 2-planes of R^6 is affinely their
+  // product, so every one of the 8^3 Minkowski points is a hull vertex (nothing to prune).
+  std::mt19937 rng{kSeed + 7};
+  Eigen::Matrix3Xd p, n;
+  random_contacts(rng, 3, p, n);
+  TorqueOptions<double> t;
+  t.torque_scale = 0.05;
+  const WrenchSpace<double> ws = linf_wrench_space(p, n, ContactModel<double>{}, t);
+  ASSERT_EQ(ws.num_points(), 512);
+  const test::QhullHull h = test::qhull_hull(ws.wrenches);
+  ASSERT_TRUE(h.ok()) << h.message;
+  EXPECT_EQ(h.vertices.size(), 512u);
+}
+
 TYPED_TEST(WrenchSpaceTyped, LinfRemovesDuplicatesWithinAContact) {
   using S = TypeParam;
   // μ = 0: the m edges of a hard contact coincide, so each contact's set has one element.

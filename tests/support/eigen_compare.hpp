@@ -4,12 +4,12 @@
 /// GoogleTest comparison of Eigen matrices: `EXPECT_TRUE(graspkit::test::matrices_near(a, b,
 /// tol))`. On failure the message shows both matrices, their difference and the worst entry.
 
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
 #include <cmath>
 #include <sstream>
 #include <string>
-
-#include <Eigen/Core>
-#include <gtest/gtest.h>
 
 namespace graspkit {
 namespace test {
@@ -47,9 +47,9 @@ template <typename DA, typename DB>
       } else if (std::isinf(x) || std::isinf(y)) {
         excess = (x == y) ? 0.0 : HUGE_VAL;
       } else {
-        const double scale =
-            mode == Tolerance::kRelative ? std::fmax(1.0, std::fmax(std::fabs(x), std::fabs(y)))
-                                         : 1.0;
+        const double scale = mode == Tolerance::kRelative
+                                 ? std::fmax(1.0, std::fmax(std::fabs(x), std::fabs(y)))
+                                 : 1.0;
         excess = std::fabs(x - y) / scale;
       }
       if (excess > tol) bad = true;
@@ -65,8 +65,8 @@ template <typename DA, typename DB>
   std::ostringstream os;
   os.precision(17);
   os << "matrices differ by more than " << tol
-     << (mode == Tolerance::kRelative ? " (relative)" : " (absolute)") << "\nworst entry ("
-     << wi << ", " << wj << "): " << static_cast<double>(a(wi, wj)) << " vs "
+     << (mode == Tolerance::kRelative ? " (relative)" : " (absolute)") << "\nworst entry (" << wi
+     << ", " << wj << "): " << static_cast<double>(a(wi, wj)) << " vs "
      << static_cast<double>(b(wi, wj)) << " (error " << worst << ")\na =\n"
      << a.template cast<double>().format(fmt) << "\nb =\n"
      << b.template cast<double>().format(fmt) << "\na - b =\n"

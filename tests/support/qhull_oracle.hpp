@@ -21,6 +21,7 @@
 /// NOTE: include CGAL (or other) headers BEFORE this header: libqhull_r defines the macros
 /// `True`, `False`, `boolT`, `coordT`, `realT`, `pointT`, `flagT`.
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -30,8 +31,6 @@
 #include <string>
 #include <unordered_map>
 #include <vector>
-
-#include <Eigen/Core>
 
 extern "C" {
 #include <libqhull_r/qhull_ra.h>
@@ -68,10 +67,10 @@ inline const char* to_string(QhullStatus s) {
 
 /// Options for qhull_hull().
 struct QhullOptions {
-  bool triangulate = false;     ///< add `Qt`
-  bool compute_volume = true;   ///< add `FA` (total area and volume)
-  bool capture_messages = true; ///< keep Qhull's message text (else it goes to /dev/null)
-  std::string extra_flags;      ///< appended verbatim, e.g. "Qx", "C-0", "QJ" (never for metrics)
+  bool triangulate = false;      ///< add `Qt`
+  bool compute_volume = true;    ///< add `FA` (total area and volume)
+  bool capture_messages = true;  ///< keep Qhull's message text (else it goes to /dev/null)
+  std::string extra_flags;       ///< appended verbatim, e.g. "Qx", "C-0", "QJ" (never for metrics)
 };
 
 /// A convex hull as Qhull computed it, in graspkit's conventions.
@@ -184,7 +183,8 @@ std::vector<double> qhull_coordinates(const Eigen::MatrixBase<Derived>& points) 
   std::vector<double> coords(static_cast<std::size_t>(points.rows() * points.cols()));
   std::size_t k = 0;
   for (Eigen::Index j = 0; j < points.cols(); ++j) {
-    for (Eigen::Index i = 0; i < points.rows(); ++i) coords[k++] = static_cast<double>(points(i, j));
+    for (Eigen::Index i = 0; i < points.rows(); ++i)
+      coords[k++] = static_cast<double>(points(i, j));
   }
   return coords;
 }

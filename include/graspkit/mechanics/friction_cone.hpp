@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "graspkit/core/constants.hpp"
 #include "graspkit/core/error.hpp"
 #include "graspkit/core/types.hpp"
 #include "graspkit/mechanics/contact_model.hpp"
@@ -27,14 +28,6 @@ struct TangentBasis {
 };
 
 namespace detail {
-
-/// π in double precision (EIGEN_PI is a long double).
-// Guarded: graspkit/image/detail/image_common.hpp and graspkit/mechanics/friction_cone.hpp
-// both define detail::kPi (one TU may include both).
-#ifndef GRASPKIT_DETAIL_KPI_DEFINED
-#define GRASPKIT_DETAIL_KPI_DEFINED
-inline constexpr double kPi = 3.14159265358979323846;
-#endif
 
 /// The normalised normal; throws (naming `what`, and `index` when ≥ 0) for non-finite or zero
 /// vectors. Uses Eigen's stableNorm() when norm() under- or overflows.
