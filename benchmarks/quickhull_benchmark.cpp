@@ -1,0 +1,208 @@
+// graspkit's Quickhull (and the quality API built on it) against Qhull 2020.2 (reentrant
+// libqhull_r) in the same binary. Qhull is called the way a careful C++ user would: one qhT per
+// call, default options ("qhull": merged facets, Qx from 5-D), messages to /dev/null, facet
+// offsets read directly from the facet list (no output structures built). Inputs are built once,
+// outside the timed loops, with fixed seeds (tests/support/point_sets.hpp).
+//
+//   build-oracle/benchmarks/quickhull_benchmark --benchmark_min_time=0.2
+//
+// Families (the argument indexes the input table, the label names it):
+//   Eps_*      : Ferrari–Canny ε (min facet offset) and force-closure verdict of 6-D sets
+//                (Quickhull, origin_query exact ε and early-exit verdict, quality API)
+//   Hull3D_*   : full 3-D hull of 10^3..10^5 points (ball, sphere, cube)
+
+#include <benchmark/benchmark.h>
+
+#include <random>
+#include <string>
+#include <vector>
+
+#include "graspkit/geometry/origin_query.hpp"
+#include "graspkit/geometry/quickhull.hpp"
+#include "graspkit/quality/ferrari_canny.hpp"
+#include "graspkit/quality/force_closure.hpp"
+#include "support/point_sets.hpp"
+#include "support/qhull_oracle.hpp"
+
+namespace {
+
+using graspkit::test::ball_points;
+using graspkit::test::cube_points;
+using graspkit::test::sphere_points;
+using Wrenches = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+
+struct Case {
+  std::string name;
+  Wrenches w;
+};
+
+const std::vector<Case>& wrench_cases() {
+  static const std::vector<Case> cases = [] {
+    std::vector<Case> c;
+    c.push_back({"dexnet_2soft_x8_20w", graspkit::test::dexnet_two_soft_fingers()});
+    std::mt19937 rng{12345};
+    graspkit::test::TestWrenchParams p;
+    p.torque_length = 0.05;
+    for (int k : {3, 4, 5}) {
+      // random hard contacts on a sphere (radius 5 cm, mu 0.5, 8 edges)
+      c.push_back(
+          {std::to_string(k) + "hard_x8_" + std::to_string(8 * k) + "w",
+           graspkit::test::grasp_wrench_set(graspkit::test::sphere_contacts(k, rng, 0.05), p)});
+    }
+    c.push_back({"sphere6d_32", sphere_points(6, 32, rng)});
+    c.push_back({"sphere6d_64", sphere_points(6, 64, rng)});
+    return c;
+  }();
+  return cases;
+}
+
+const Case& wrench_case(benchmark::State& state) {
+  const Case& c = wrench_cases()[static_cast<std::size_t>(state.range(0))];
+  state.SetLabel(c.name);
+  return c;
+}
+
+// --- 6-D: ε and verdict ------------------------------------------------------------------------
+
+void Eps_Qhull(benchmark::State& state) {
+  const Case& c = wrench_case(state);
+  for (auto _ : state) {
+    auto m = graspkit::test::qhull_origin_margin(c.w);
+    benchmark::DoNotOptimize(m);
+  }
+}
+
+void Eps_GraspkitQuickhull(benchmark::State& state) {
+  const Case& c = wrench_case(state);
+  graspkit::QuickhullWorkspace<double, 6> ws;
+  int facets = 0;
+  for (auto _ : state) {
+    const auto& h = ws.compute(c.w);
+    double e = h.min_offset();
+    benchmark::DoNotOptimize(e);
+    facets = h.num_facets();
+  }
+  state.counters["facets"] = facets;
+}
+
+void Eps_GraspkitFerrariCanny(benchmark::State& state) {
+  const Case& c = wrench_case(state);
+  for (auto _ : state) {
+    auto r = graspkit::ferrari_canny(c.w);
+    benchmark::DoNotOptimize(r);
+  }
+}
+
+void Eps_GraspkitIsForceClosure(benchmark::State& state) {
+  const Case& c = wrench_case(state);
+  for (auto _ : state) {
+    bool fc = graspkit::is_force_closure(c.w);
+    benchmark::DoNotOptimize(fc);
+  }
+}
+
+void Eps_GraspkitOriginQuery(benchmark::State& state) {
+  const Case& c = wrench_case(state);
+  graspkit::OriginQueryWorkspace<double, 6> ws;
+  for (auto _ : state) {
+    auto r = ws.query(c.w);
+    benchmark::DoNotOptimize(r);
+  }
+}
+
+void Eps_GraspkitOriginQueryVerdict(benchmark::State& state) {
+  const Case& c = wrench_case(state);
+  graspkit::OriginQueryWorkspace<double, 6> ws;
+  graspkit::OriginQueryOptions<double> early;
+  early.early_exit = true;
+  for (auto _ : state) {
+    auto r = ws.query(c.w, early);
+    benchmark::DoNotOptimize(r);
+  }
+}
+
+void Eps_QhullTriangulated(benchmark::State& state) {
+  const Case& c = wrench_case(state);
+  for (auto _ : state) {
+    auto m = graspkit::test::qhull_origin_margin(c.w, "Qt");
+    benchmark::DoNotOptimize(m);
+  }
+}
+
+void wrench_args(benchmark::internal::Benchmark* b) {
+  for (int i = 0; i < 6; ++i) b->Arg(i);
+  b->Unit(benchmark::kMicrosecond);
+}
+
+BENCHMARK(Eps_Qhull)->Apply(wrench_args);
+BENCHMARK(Eps_QhullTriangulated)->Apply(wrench_args);
+BENCHMARK(Eps_GraspkitQuickhull)->Apply(wrench_args);
+BENCHMARK(Eps_GraspkitOriginQuery)->Apply(wrench_args);
+BENCHMARK(Eps_GraspkitOriginQueryVerdict)->Apply(wrench_args);
+BENCHMARK(Eps_GraspkitFerrariCanny)->Apply(wrench_args);
+BENCHMARK(Eps_GraspkitIsForceClosure)->Apply(wrench_args);
+
+// --- 3-D hulls ---------------------------------------------------------------------------------
+
+struct Case3 {
+  std::string name;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> p;
+};
+
+const Case3& case3(benchmark::State& state) {
+  static std::vector<Case3> cache(9);
+  const int kind = static_cast<int>(state.range(0));  // 0 ball, 1 sphere, 2 cube
+  const int n = static_cast<int>(state.range(1));
+  const int slot = kind * 3 + (n == 1000 ? 0 : n == 10000 ? 1 : 2);
+  Case3& c = cache[static_cast<std::size_t>(slot)];
+  if (c.p.cols() != n) {
+    std::mt19937 rng{777u + static_cast<unsigned>(slot)};
+    const char* names[] = {"ball", "sphere", "cube"};
+    c.name = std::string(names[kind]) + "_" + std::to_string(n);
+    c.p = kind == 0   ? ball_points(3, n, rng)
+          : kind == 1 ? sphere_points(3, n, rng)
+                      : cube_points(3, n, rng);
+  }
+  state.SetLabel(c.name);
+  return c;
+}
+
+void Hull3D_Qhull(benchmark::State& state) {
+  const Case3& c = case3(state);
+  int facets = 0;
+  for (auto _ : state) {
+    std::vector<double> coords(c.p.data(), c.p.data() + c.p.size());
+    graspkit::test::detail::QhullRun run(false);
+    run.run(3, static_cast<int>(c.p.cols()), coords.data(), "qhull");
+    facets = run.qh()->num_facets;
+    benchmark::DoNotOptimize(facets);
+  }
+  state.counters["facets"] = facets;
+  state.SetComplexityN(c.p.cols());
+}
+
+void Hull3D_Graspkit(benchmark::State& state) {
+  const Case3& c = case3(state);
+  graspkit::QuickhullWorkspace<double, 3> ws;
+  int facets = 0;
+  for (auto _ : state) {
+    facets = ws.compute(c.p).num_facets();
+    benchmark::DoNotOptimize(facets);
+  }
+  state.counters["facets"] = facets;
+  state.SetComplexityN(c.p.cols());
+}
+
+void hull3_args(benchmark::internal::Benchmark* b) {
+  for (int kind = 0; kind < 3; ++kind) {
+    for (int n : {1000, 10000, 100000}) b->Args({kind, n});
+  }
+  b->Unit(benchmark::kMillisecond);
+}
+
+BENCHMARK(Hull3D_Qhull)->Apply(hull3_args);
+BENCHMARK(Hull3D_Graspkit)->Apply(hull3_args);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,203 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+
+// Small dense kernels of the Quickhull (no heap, dimension <= kHullMaxDim): Householder null
+// vectors of facet simplices, streamed QR + SVD plane fits, greedy affine pivoting (a column-
+// pivoted Gram-Schmidt QR) and determinants.
+
+namespace graspkit {
+namespace detail {
+
+/// Largest dimension supported at run time (Eigen::Dynamic hulls).
+inline constexpr int kHullMaxDim = 8;
+
+/// Unit vector orthogonal to the m = d-1 columns of `a` (d x m, column-major, leading dimension
+/// d), computed by Householder QR: the last column of Q. Backward stable; the columns are
+/// overwritten. `out` receives d entries. T is double or long double. Returns min_j |R_jj|,
+/// a conditioning indicator (0 if the columns are dependent).
+template <typename T>
+inline T householder_null_vector(T* a, int d, T* out) {
+  T rmin = std::numeric_limits<T>::infinity();
+  const int m = d - 1;
+  T vs[kHullMaxDim * kHullMaxDim];  // Householder vectors, column j stored at vs + j*d
+  bool used[kHullMaxDim];
+  for (int j = 0; j < m; ++j) {
+    T* col = a + j * d;
+    T norm2 = 0;
+    for (int i = j; i < d; ++i) norm2 += col[i] * col[i];
+    T* v = vs + j * d;
+    used[j] = false;
+    if (!(norm2 > 0)) {
+      rmin = 0;
+      continue;
+    }
+    const T norm = std::sqrt(norm2);
+    rmin = std::min(rmin, norm);
+    const T alpha = col[j] > 0 ? -norm : norm;
+    for (int i = 0; i < d; ++i) v[i] = i < j ? T(0) : col[i];
+    v[j] -= alpha;
+    T vnorm2 = 0;
+    for (int i = j; i < d; ++i) vnorm2 += v[i] * v[i];
+    if (!(vnorm2 > 0)) continue;
+    used[j] = true;
+    const T scale = T(2) / vnorm2;
+    for (int c = j + 1; c < m; ++c) {
+      T* cc = a + c * d;
+      T s = 0;
+      for (int i = j; i < d; ++i) s += v[i] * cc[i];
+      s *= scale;
+      for (int i = j; i < d; ++i) cc[i] -= s * v[i];
+    }
+  }
+  for (int i = 0; i < d; ++i) out[i] = 0;
+  out[d - 1] = 1;
+  for (int j = m - 1; j >= 0; --j) {
+    if (!used[j]) continue;
+    const T* v = vs + j * d;
+    T vnorm2 = 0, s = 0;
+    for (int i = j; i < d; ++i) {
+      vnorm2 += v[i] * v[i];
+      s += v[i] * out[i];
+    }
+    s *= T(2) / vnorm2;
+    for (int i = j; i < d; ++i) out[i] -= s * v[i];
+  }
+  T n2 = 0;
+  for (int i = 0; i < d; ++i) n2 += out[i] * out[i];
+  const T inv = T(1) / std::sqrt(n2);
+  for (int i = 0; i < d; ++i) out[i] *= inv;
+  return rmin;
+}
+
+/// Streams the rows of a k x d matrix into an upper-triangular d x d factor R (R^T R = A^T A)
+/// by Givens rotations. `r` is d x d column-major and must start at zero.
+template <typename T>
+inline void givens_add_row(T* r, int d, T* row) {
+  for (int j = 0; j < d; ++j) {
+    const T x = row[j];
+    if (x == T(0)) continue;
+    T& rjj = r[j + j * d];
+    const T h = std::hypot(rjj, x);
+    const T c = rjj / h, s = x / h;
+    rjj = h;
+    row[j] = 0;
+    for (int c2 = j + 1; c2 < d; ++c2) {
+      T& rj = r[j + c2 * d];
+      const T y = row[c2];
+      const T new_r = c * rj + s * y;
+      row[c2] = -s * rj + c * y;
+      rj = new_r;
+    }
+  }
+}
+
+/// Right singular vector of the smallest singular value of the d x d matrix r (column-major).
+template <typename T>
+inline void smallest_right_singular_vector(const T* r, int d, T* out) {
+  using Mat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, 0, kHullMaxDim, kHullMaxDim>;
+  Mat m(d, d);
+  for (int c = 0; c < d; ++c)
+    for (int i = 0; i < d; ++i) m(i, c) = r[i + c * d];
+  Eigen::JacobiSVD<Mat> svd(m, Eigen::ComputeFullV);
+  for (int i = 0; i < d; ++i) out[i] = svd.matrixV()(i, d - 1);
+}
+
+/// Determinant of the d x d matrix a (column-major, overwritten) by Gaussian elimination with
+/// partial pivoting.
+template <typename T>
+inline T small_determinant(T* a, int d) {
+  T det = 1;
+  for (int j = 0; j < d; ++j) {
+    int p = j;
+    for (int i = j + 1; i < d; ++i)
+      if (std::abs(a[i + j * d]) > std::abs(a[p + j * d])) p = i;
+    if (a[p + j * d] == T(0)) return T(0);
+    if (p != j) {
+      for (int c = 0; c < d; ++c) std::swap(a[j + c * d], a[p + c * d]);
+      det = -det;
+    }
+    const T piv = a[j + j * d];
+    det *= piv;
+    for (int i = j + 1; i < d; ++i) {
+      const T f = a[i + j * d] / piv;
+      if (f == T(0)) continue;
+      for (int c = j + 1; c < d; ++c) a[i + c * d] -= f * a[j + c * d];
+    }
+  }
+  return det;
+}
+
+/// Greedy affine pivoting (column-pivoted Gram-Schmidt QR of the points relative to a first
+/// pivot): pivot 0 is the point with the smallest first coordinate, pivot 1 the point farthest
+/// from it, pivot k+1 the point farthest from the affine span of pivots 0..k. Stops when the
+/// largest distance is <= tol or d+1 pivots are found. `pts` is d x n column-major. Returns the
+/// affine rank r (pivots[0..r], r+1 entries; -1 if n == 0) and an orthonormal basis of the span
+/// in `basis` (d x r, column-major, d*d entries of storage).
+inline int greedy_affine_pivots(const double* pts, int d, int n, double tol, int* pivots,
+                                double* basis) {
+  if (n <= 0) return -1;
+  int p0 = 0;
+  for (int j = 1; j < n; ++j) {
+    const double* q = pts + static_cast<std::ptrdiff_t>(j) * d;
+    const double* b = pts + static_cast<std::ptrdiff_t>(p0) * d;
+    for (int i = 0; i < d; ++i) {
+      if (q[i] < b[i]) {
+        p0 = j;
+        break;
+      }
+      if (q[i] > b[i]) break;
+    }
+  }
+  pivots[0] = p0;
+  const double* x0 = pts + static_cast<std::ptrdiff_t>(p0) * d;
+  int rank = 0;
+  double r[kHullMaxDim];
+  while (rank < d) {
+    int best = -1;
+    double best_d2 = -1;
+    for (int j = 0; j < n; ++j) {
+      const double* q = pts + static_cast<std::ptrdiff_t>(j) * d;
+      for (int i = 0; i < d; ++i) r[i] = q[i] - x0[i];
+      for (int k = 0; k < rank; ++k) {
+        const double* e = basis + k * d;
+        double s = 0;
+        for (int i = 0; i < d; ++i) s += e[i] * r[i];
+        for (int i = 0; i < d; ++i) r[i] -= s * e[i];
+      }
+      double d2 = 0;
+      for (int i = 0; i < d; ++i) d2 += r[i] * r[i];
+      if (d2 > best_d2) {
+        best_d2 = d2;
+        best = j;
+      }
+    }
+    if (!(std::sqrt(best_d2) > tol)) break;
+    const double* q = pts + static_cast<std::ptrdiff_t>(best) * d;
+    double* e = basis + rank * d;
+    for (int i = 0; i < d; ++i) e[i] = q[i] - x0[i];
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int k = 0; k < rank; ++k) {
+        const double* f = basis + k * d;
+        double s = 0;
+        for (int i = 0; i < d; ++i) s += f[i] * e[i];
+        for (int i = 0; i < d; ++i) e[i] -= s * f[i];
+      }
+    }
+    double nn = 0;
+    for (int i = 0; i < d; ++i) nn += e[i] * e[i];
+    nn = std::sqrt(nn);
+    for (int i = 0; i < d; ++i) e[i] /= nn;
+    ++rank;
+    pivots[rank] = best;
+  }
+  return rank;
+}
+
+}  // namespace detail
+}  // namespace graspkit

@@ -1,0 +1,605 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include "graspkit/core/error.hpp"
+#include "graspkit/geometry/detail/hull_linalg.hpp"
+
+// The Quickhull engine (Barber, Dobkin & Huhdanpaa 1996) over simplicial facets, with the
+// robustness rules documented in docs/quickhull.md:
+//  * a point is outside a facet when its distance exceeds tol (thick facets);
+//  * when point p is added, every facet connected to the seed facet whose distance to p is
+//    > -tol is replaced (visible AND coplanar facets), so each kept horizon facet lies below p
+//    by at least tol: every new facet's apex stands >= tol above its base ridge and every new
+//    horizon dihedral is convex by a margin;
+//  * the horizon is checked to be a closed (d-2)-manifold before any change is committed; if it
+//    is not, the point is retried with stricter deletion thresholds.
+// All state lives in flat std::vectors that keep their capacity between calls.
+
+namespace graspkit {
+namespace detail {
+
+template <int Dim>
+class QuickhullEngine {
+ public:
+  using Real = double;
+
+  int dim() const { return Dim == Eigen::Dynamic ? d_ : Dim; }
+  int num_points() const { return n_; }
+  const Real* point(int i) const { return pts_.data() + static_cast<std::ptrdiff_t>(i) * dim(); }
+  Real tolerance() const { return tol_; }
+  const Real* interior() const { return interior_; }
+
+  /// Copies the d x n points (any Eigen expression) into the engine as doubles.
+  template <typename Derived>
+  void load(const Eigen::MatrixBase<Derived>& points) {
+    d_ = static_cast<int>(points.rows());
+    n_ = static_cast<int>(points.cols());
+    const int d = dim();
+    pts_.resize(static_cast<std::size_t>(d) * n_);
+    for (int j = 0; j < n_; ++j)
+      for (int i = 0; i < d; ++i)
+        pts_[static_cast<std::size_t>(j) * d + i] = static_cast<Real>(points(i, j));
+  }
+
+  /// Loads already-converted coordinates (d x n, column-major).
+  void load_raw(int d, int n) {
+    d_ = d;
+    n_ = n;
+    pts_.resize(static_cast<std::size_t>(d) * n);
+  }
+  Real* raw_points() { return pts_.data(); }
+
+  /// max |x_ij| and the radius of the bounding box (half its diagonal).
+  void extent(Real* maxabs, Real* radius) const {
+    const int d = dim();
+    Real ma = 0, r2 = 0;
+    for (int i = 0; i < d; ++i) {
+      Real lo = 0, hi = 0;
+      for (int j = 0; j < n_; ++j) {
+        const Real v = pts_[static_cast<std::size_t>(j) * d + i];
+        if (j == 0 || v < lo) lo = v;
+        if (j == 0 || v > hi) hi = v;
+      }
+      ma = std::max(ma, std::max(std::abs(lo), std::abs(hi)));
+      r2 += 0.25 * (hi - lo) * (hi - lo);
+    }
+    *maxabs = ma;
+    *radius = std::sqrt(r2);
+  }
+
+  /// Affine rank by greedy pivoting; fills pivots() and basis().
+  int compute_rank(Real tol) {
+    const int d = dim();
+    rank_ = greedy_affine_pivots(pts_.data(), d, n_, tol, pivots_, basis_);
+    (void)d;
+    return rank_;
+  }
+  const int* pivots() const { return pivots_; }
+  const Real* basis() const { return basis_; }
+
+  /// Builds the full-dimensional hull from the d+1 pivots of compute_rank() (rank must be d).
+  /// Returns the number of points that could not be inserted (0 normally).
+  int build(Real tol) {
+    tol_ = tol;
+    set_rotate_tol();
+    const int d = dim();
+    clear_facets();
+    pnext_.assign(static_cast<std::size_t>(n_), -1);
+    stamp_ = 0;
+    skipped_ = 0;
+    for (int i = 0; i < d; ++i) {
+      Real s = 0;
+      for (int k = 0; k <= d; ++k) s += point(pivots_[k])[i];
+      interior_[i] = s / static_cast<Real>(d + 1);
+    }
+    // Initial simplex: facet k omits pivot k; its neighbour across pivot j is facet j.
+    for (int k = 0; k <= d; ++k) {
+      const int f = alloc_facet();
+      int* v = mverts(f);
+      int* nb = mnbrs(f);
+      int c = 0;
+      for (int j = 0; j <= d; ++j) {
+        if (j == k) continue;
+        v[c] = pivots_[j];
+        nb[c] = j;  // facet ids 0..d are allocated in order
+        ++c;
+      }
+      compute_plane(f);
+    }
+    // Initial outside sets.
+    for (int q = 0; q < n_; ++q) {
+      bool is_pivot = false;
+      for (int k = 0; k <= d; ++k) is_pivot |= pivots_[k] == q;
+      if (is_pivot) continue;
+      const Real* x = point(q);
+      for (int f = 0; f <= d; ++f) {
+        const Real dist = distance(f, x);
+        if (dist > tol_) {
+          push_outside(f, q, dist);
+          break;
+        }
+      }
+    }
+    for (int f = 0; f <= d; ++f)
+      if (fhead_[f] >= 0) pending_.push_back(f);
+    while (!pending_.empty()) {
+      const int f0 = pending_.back();
+      pending_.pop_back();
+      if (!falive_[f0] || fhead_[f0] < 0) continue;
+      const int p = ffar_[f0];
+      bool done = try_insert(p, f0);
+      if (!done) {
+        // Give up on p: remove it from f0's outside set and keep going (counted).
+        remove_outside(f0, p);
+        ++skipped_;
+        if (fhead_[f0] >= 0) pending_.push_back(f0);
+      }
+    }
+    return skipped_;
+  }
+
+  // ---- facet access (valid after build) ----
+  int facet_capacity() const { return static_cast<int>(falive_.size()); }
+  bool alive(int f) const { return falive_[f] != 0; }
+  const int* fverts(int f) const { return fv_.data() + static_cast<std::ptrdiff_t>(f) * dim(); }
+  const int* fnbrs(int f) const { return fnb_.data() + static_cast<std::ptrdiff_t>(f) * dim(); }
+  const Real* fnormal(int f) const { return fn_.data() + static_cast<std::ptrdiff_t>(f) * dim(); }
+  Real foffset(int f) const { return fb_[f]; }
+  Real distance(int f, const Real* x) const {
+    const int d = dim();
+    const Real* n = fnormal(f);
+    Real s = -fb_[f];
+    for (int i = 0; i < d; ++i) s += n[i] * x[i];
+    return s;
+  }
+
+  // ---- incremental interface used by the origin query ----
+  /// Builds only the initial simplex from the given d+1 point indices (no outside sets).
+  void init_simplex(const int* simplex, Real tol) {
+    tol_ = tol;
+    set_rotate_tol();
+    const int d = dim();
+    clear_facets();
+    pnext_.assign(static_cast<std::size_t>(n_), -1);
+    for (int k = 0; k <= d; ++k) pivots_[k] = simplex[k];
+    for (int i = 0; i < d; ++i) {
+      Real s = 0;
+      for (int k = 0; k <= d; ++k) s += point(pivots_[k])[i];
+      interior_[i] = s / static_cast<Real>(d + 1);
+    }
+    for (int k = 0; k <= d; ++k) {
+      const int f = alloc_facet();
+      int* v = mverts(f);
+      int* nb = mnbrs(f);
+      int c = 0;
+      for (int j = 0; j <= d; ++j) {
+        if (j == k) continue;
+        v[c] = pivots_[j];
+        nb[c] = j;
+        ++c;
+      }
+      compute_plane(f);
+    }
+  }
+  /// Adds point p seen from facet f0 (no outside-set bookkeeping is needed by the caller).
+  bool insert_point(int p, int f0) { return try_insert(p, f0); }
+  /// Facets created by the last successful insertion.
+  const std::vector<int>& new_facets() const { return newf_; }
+
+ private:
+  struct Horizon {
+    int facet;          // deleted facet
+    int slot;           // its slot across the horizon ridge
+    int kept;           // kept neighbour
+    Real dist_deleted;  // distance of the new point to the deleted facet's plane (> threshold)
+    Real dist_kept;     // ... to the kept facet's plane (<= threshold)
+  };
+
+  int* mverts(int f) { return fv_.data() + static_cast<std::ptrdiff_t>(f) * dim(); }
+  int* mnbrs(int f) { return fnb_.data() + static_cast<std::ptrdiff_t>(f) * dim(); }
+  Real* mnormal(int f) { return fn_.data() + static_cast<std::ptrdiff_t>(f) * dim(); }
+
+  /// Coplanar facets are replaced first (threshold -tol); if that horizon is not a manifold,
+  /// larger coplanar neighbourhoods (-8 tol, -64 tol), then visible-only sets (0, +tol).
+  bool try_insert(int p, int f0) {
+    return add_point(p, f0, -tol_) || add_point(p, f0, -8 * tol_) || add_point(p, f0, -64 * tol_) ||
+           add_point(p, f0, Real(0)) || add_point(p, f0, tol_);
+  }
+
+  void set_rotate_tol() {
+    Real ma = 0, r = 0;
+    extent(&ma, &r);
+    rotate_tol_ = std::min(tol_ / 16, Real(16) * dim() * std::numeric_limits<Real>::epsilon() * ma);
+  }
+
+  void clear_facets() {
+    fv_.clear();
+    fnb_.clear();
+    fn_.clear();
+    fb_.clear();
+    fhead_.clear();
+    ffar_.clear();
+    ffard_.clear();
+    fstamp_.clear();
+    fdel_.clear();
+    fvd_.clear();
+    falive_.clear();
+    free_.clear();
+    pending_.clear();
+  }
+
+  int alloc_facet() {
+    const int d = dim();
+    int f;
+    if (!free_.empty()) {
+      f = free_.back();
+      free_.pop_back();
+    } else {
+      f = static_cast<int>(falive_.size());
+      fv_.resize(fv_.size() + d);
+      fnb_.resize(fnb_.size() + d);
+      fn_.resize(fn_.size() + d);
+      fb_.push_back(0);
+      fhead_.push_back(-1);
+      ffar_.push_back(-1);
+      ffard_.push_back(0);
+      fstamp_.push_back(0);
+      fdel_.push_back(0);
+      fvd_.push_back(0);
+      falive_.push_back(0);
+    }
+    falive_[f] = 1;
+    fhead_[f] = -1;
+    ffar_[f] = -1;
+    ffard_[f] = 0;
+    fstamp_[f] = 0;
+    return f;
+  }
+
+  void release_facet(int f) {
+    falive_[f] = 0;
+    free_.push_back(f);
+  }
+
+  void push_outside(int f, int q, Real dist) {
+    pnext_[q] = fhead_[f];
+    fhead_[f] = q;
+    if (ffar_[f] < 0 || dist > ffard_[f]) {
+      ffar_[f] = q;
+      ffard_[f] = dist;
+    }
+  }
+
+  void remove_outside(int f, int q) {
+    int prev = -1;
+    for (int c = fhead_[f]; c >= 0; prev = c, c = pnext_[c]) {
+      if (c != q) continue;
+      if (prev < 0)
+        fhead_[f] = pnext_[c];
+      else
+        pnext_[prev] = pnext_[c];
+      break;
+    }
+    ffar_[f] = -1;
+    ffard_[f] = 0;
+    for (int c = fhead_[f]; c >= 0; c = pnext_[c]) {
+      const Real dist = distance(f, point(c));
+      if (ffar_[f] < 0 || dist > ffard_[f]) {
+        ffar_[f] = c;
+        ffard_[f] = dist;
+      }
+    }
+  }
+
+  /// Plane through the facet's d vertices, oriented away from the interior point; the offset
+  /// is the mean of n^T v over the vertices.
+  void compute_plane(int f) {
+    const int d = dim();
+    const int* v = mverts(f);
+    Real* n = mnormal(f);
+    const Real* x0 = point(v[0]);
+    if (d == 2) {
+      const Real* x1 = point(v[1]);
+      n[0] = x1[1] - x0[1];
+      n[1] = x0[0] - x1[0];
+    } else if (d == 3) {
+      const Real* x1 = point(v[1]);
+      const Real* x2 = point(v[2]);
+      const Real a0 = x1[0] - x0[0], a1 = x1[1] - x0[1], a2 = x1[2] - x0[2];
+      const Real b0 = x2[0] - x0[0], b1 = x2[1] - x0[1], b2 = x2[2] - x0[2];
+      n[0] = a1 * b2 - a2 * b1;
+      n[1] = a2 * b0 - a0 * b2;
+      n[2] = a0 * b1 - a1 * b0;
+    } else {
+      Real a[kHullMaxDim * kHullMaxDim];
+      for (int k = 1; k < d; ++k) {
+        const Real* xk = point(v[k]);
+        for (int i = 0; i < d; ++i) a[(k - 1) * d + i] = xk[i] - x0[i];
+      }
+      householder_null_vector(a, d, n);
+    }
+    if (d <= 3) {
+      Real nn = 0;
+      for (int i = 0; i < d; ++i) nn += n[i] * n[i];
+      nn = std::sqrt(nn);
+      if (nn > 0)
+        for (int i = 0; i < d; ++i) n[i] /= nn;
+    }
+    Real b = 0;
+    for (int k = 0; k < d; ++k) {
+      const Real* xk = point(v[k]);
+      Real s = 0;
+      for (int i = 0; i < d; ++i) s += n[i] * xk[i];
+      b += s;
+    }
+    b /= static_cast<Real>(d);
+    Real side = -b;
+    for (int i = 0; i < d; ++i) side += n[i] * interior_[i];
+    if (side > 0) {
+      for (int i = 0; i < d; ++i) n[i] = -n[i];
+      b = -b;
+    }
+    fb_[f] = b;
+  }
+
+  /// Plane of new facet nf = ridge + p by rotating about the horizon ridge: the ridge's normal
+  /// space is span(n_kept, n_deleted) and n ∝ dist_deleted·n_kept − dist_kept·n_deleted is
+  /// orthogonal to p − r for every ridge point r. O(d²) instead of a QR; accepted only if every
+  /// vertex lies within rotate_tol_ of the resulting plane (else the caller falls back to QR).
+  bool rotate_plane(int nf, const Horizon& h) {
+    const int d = dim();
+    const Real* nk = fnormal(h.kept);
+    const Real* nd = fnormal(h.facet);
+    Real* n = mnormal(nf);
+    const Real a = h.dist_deleted, b = -h.dist_kept;
+    Real nn = 0;
+    for (int i = 0; i < d; ++i) {
+      n[i] = a * nk[i] + b * nd[i];
+      nn += n[i] * n[i];
+    }
+    if (!(nn > 0)) return false;
+    const Real inv = 1 / std::sqrt(nn);
+    for (int i = 0; i < d; ++i) n[i] *= inv;
+    const int* v = fverts(nf);
+    Real lo = 0, hi = 0;
+    for (int k = 0; k < d; ++k) {
+      const Real* x = point(v[k]);
+      Real s = 0;
+      for (int i = 0; i < d; ++i) s += n[i] * x[i];
+      if (k == 0 || s < lo) lo = s;
+      if (k == 0 || s > hi) hi = s;
+    }
+    if (!(hi - lo <= rotate_tol_)) return false;
+    const Real off = 0.5 * (lo + hi);
+    Real side = -off;
+    for (int i = 0; i < d; ++i) side += n[i] * interior_[i];
+    if (!(side < 0)) return false;
+    fb_[nf] = off;
+    return true;
+  }
+
+  static std::uint64_t mix(std::uint64_t h, std::uint64_t x) {
+    h ^= x + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+    return h;
+  }
+
+  /// Hash of the ridge of new facet f opposite slot k (k >= 1): a commutative sum of
+  /// per-vertex hashes of vertices 1..d-1 except k.
+  static std::uint64_t vertex_hash(int v) {
+    std::uint64_t x = static_cast<std::uint64_t>(v) + 0x9e3779b97f4a7c15ULL;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+    return x ^ (x >> 31);
+  }
+  bool ridge_equal(int f, int k, int g, int l) const {
+    const int d = dim();
+    const int* a = fverts(f);
+    const int* b = fverts(g);
+    int i = 1, j = 1;
+    while (true) {
+      if (i == k) ++i;
+      if (j == l) ++j;
+      if (i >= d || j >= d) return i >= d && j >= d;
+      if (a[i] != b[j]) return false;
+      ++i;
+      ++j;
+    }
+  }
+
+  /// Connects the new facets' ridges through p; false if the horizon is not a closed manifold.
+  bool match_new_facets() {
+    const int d = dim();
+    const std::size_t entries = newf_.size() * static_cast<std::size_t>(d - 1);
+    std::size_t size = 16;
+    while (size < 2 * entries) size <<= 1;
+    if (table_.size() < size) {
+      table_.resize(size);
+      table_stamp_.assign(size, 0);
+      table_gen_ = 0;
+    }
+    size = table_.size();
+    ++table_gen_;
+    if (table_gen_ == 0) {
+      std::fill(table_stamp_.begin(), table_stamp_.end(), 0u);
+      table_gen_ = 1;
+    }
+    const std::size_t mask = size - 1;
+    std::size_t open = 0;
+    for (const int f : newf_) {
+      const int* v = fverts(f);
+      std::uint64_t vh[kHullMaxDim];
+      std::uint64_t total = 0;
+      for (int k = 1; k < d; ++k) {
+        vh[k] = vertex_hash(v[k]);
+        total += vh[k];
+      }
+      for (int k = 1; k < d; ++k) {
+        const std::uint64_t key = total - vh[k];
+        std::size_t h = static_cast<std::size_t>(key) & mask;
+        while (true) {
+          if (table_stamp_[h] != table_gen_) {
+            table_stamp_[h] = table_gen_;
+            table_[h] = Slot{key, f, k, false};
+            ++open;
+            break;
+          }
+          Slot& s = table_[h];
+          if (s.key == key && ridge_equal(f, k, s.facet, s.slot)) {
+            if (s.matched) return false;  // a third facet on one ridge
+            s.matched = true;
+            mnbrs(f)[k] = s.facet;
+            mnbrs(s.facet)[s.slot] = f;
+            --open;
+            break;
+          }
+          h = (h + 1) & mask;
+        }
+      }
+    }
+    return open == 0;
+  }
+
+  /// Tries to add point p (outside facet f0); facets connected to f0 with distance > threshold
+  /// are replaced. Returns false (and leaves the hull unchanged) if the horizon is degenerate.
+  bool add_point(int p, int f0, Real threshold) {
+    const int d = dim();
+    const Real* x = point(p);
+    ++stamp_;
+    visible_.clear();
+    horizon_.clear();
+    visible_.push_back(f0);
+    fstamp_[f0] = stamp_;
+    fdel_[f0] = 1;
+    fvd_[f0] = distance(f0, x);
+    for (std::size_t i = 0; i < visible_.size(); ++i) {
+      const int f = visible_[i];
+      const int* nb = fnbrs(f);
+      for (int k = 0; k < d; ++k) {
+        const int g = nb[k];
+        if (fstamp_[g] != stamp_) {
+          fstamp_[g] = stamp_;
+          fvd_[g] = distance(g, x);
+          const bool del = fvd_[g] > threshold;
+          fdel_[g] = del ? 1 : 0;
+          if (del) visible_.push_back(g);
+        }
+        if (!fdel_[g]) horizon_.push_back(Horizon{f, k, g, fvd_[f], fvd_[g]});
+      }
+    }
+    // New facets: [p, sorted ridge vertices], neighbour 0 = the kept facet.
+    newf_.clear();
+    bool folded = false;
+    for (const Horizon& h : horizon_) {
+      const int nf = alloc_facet();
+      int* v = mverts(nf);
+      const int* dv = fverts(h.facet);
+      v[0] = p;
+      int c = 1;
+      for (int k = 0; k < d; ++k)
+        if (k != h.slot) v[c++] = dv[k];
+      std::sort(v + 1, v + d);
+      mnbrs(nf)[0] = h.kept;
+      if (d <= 3 || !rotate_plane(nf, h)) compute_plane(nf);
+      newf_.push_back(nf);
+      // fold check: the kept facet's vertex opposite the horizon ridge must not be above the
+      // new facet (a flipped facet would cover part of the surface twice)
+      const int* kv = fverts(h.kept);
+      const int* kn = fnbrs(h.kept);
+      for (int k = 0; k < d; ++k)
+        if (kn[k] == h.facet) {
+          if (distance(nf, point(kv[k])) > tol_) folded = true;
+          break;
+        }
+    }
+    if (folded) {
+      for (const int nf : newf_) release_facet(nf);
+      newf_.clear();
+      return false;
+    }
+    if (!match_new_facets()) {
+      for (const int nf : newf_) release_facet(nf);
+      newf_.clear();
+      return false;
+    }
+    // Commit: re-link kept facets, retire deleted ones, redistribute their outside points.
+    for (std::size_t i = 0; i < horizon_.size(); ++i) {
+      const Horizon& h = horizon_[i];
+      int* nb = mnbrs(h.kept);
+      for (int k = 0; k < d; ++k)
+        if (nb[k] == h.facet) {
+          nb[k] = newf_[i];
+          break;
+        }
+    }
+    for (const int f : visible_) {
+      falive_[f] = 0;
+      int q = fhead_[f];
+      fhead_[f] = -1;
+      while (q >= 0) {
+        const int next = pnext_[q];
+        if (q != p) {
+          const Real* xq = point(q);
+          for (const int nf : newf_) {
+            const Real dist = distance(nf, xq);
+            if (dist > tol_) {
+              push_outside(nf, q, dist);
+              break;
+            }
+          }
+        }
+        q = next;
+      }
+      free_.push_back(f);
+    }
+    for (const int nf : newf_)
+      if (fhead_[nf] >= 0) pending_.push_back(nf);
+    return true;
+  }
+
+  struct Slot {
+    std::uint64_t key;
+    int facet;
+    int slot;
+    bool matched;
+  };
+
+  int d_ = Dim == Eigen::Dynamic ? 0 : Dim;
+  int n_ = 0;
+  int rank_ = -1;
+  Real tol_ = 0;
+  Real rotate_tol_ = 0;
+  int stamp_ = 0;
+  int skipped_ = 0;
+  std::vector<Real> pts_;
+  int pivots_[kHullMaxDim + 1] = {};
+  Real basis_[kHullMaxDim * kHullMaxDim] = {};
+  Real interior_[kHullMaxDim] = {};
+  // facets (struct of arrays)
+  std::vector<int> fv_, fnb_;
+  std::vector<Real> fn_, fb_;
+  std::vector<int> fhead_, ffar_;
+  std::vector<Real> ffard_;
+  std::vector<int> fstamp_;
+  std::vector<Real> fvd_;
+  std::vector<unsigned char> fdel_, falive_;
+  std::vector<int> free_, pending_;
+  // points
+  std::vector<int> pnext_;
+  // per-insertion scratch
+  std::vector<int> visible_, newf_;
+  std::vector<Horizon> horizon_;
+  std::vector<Slot> table_;
+  std::vector<unsigned> table_stamp_;
+  unsigned table_gen_ = 0;
+};
+
+}  // namespace detail
+}  // namespace graspkit

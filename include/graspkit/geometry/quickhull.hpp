@@ -1,0 +1,729 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "graspkit/core/error.hpp"
+#include "graspkit/geometry/detail/hull_linalg.hpp"
+#include "graspkit/geometry/detail/quickhull_engine.hpp"
+
+/// @file
+/// d-dimensional convex hull by Quickhull (Barber, Dobkin & Huhdanpaa 1996) with thick facets,
+/// coplanar-facet replacement, a manifold check of every horizon and a final merge of coplanar
+/// simplices into the true (possibly non-simplicial) facets, whose planes are refit in long
+/// double over all their vertices. Degenerate input (too few points, affine rank < Dim,
+/// duplicates) is a status, never an exception. See docs/quickhull.md.
+
+namespace graspkit {
+
+/// Outcome of a hull computation.
+enum class HullStatus {
+  kOk,                ///< full-dimensional hull (affine_rank() == dimension())
+  kLowerDimensional,  ///< at least Dim+1 points but affine rank < Dim; see subspace_hull()
+  kTooFewPoints,      ///< fewer than Dim+1 points (so affine rank < Dim); see subspace_hull()
+  kEmpty              ///< no points at all
+};
+
+/// Options of quickhull() and QuickhullWorkspace::compute().
+///
+/// The distance tolerance is
+///   tol = absolute_tolerance                                  if absolute_tolerance > 0,
+///   tol = relative_tolerance · R + 8·Dim·eps(double)·max|x_ij| otherwise,
+/// with R the half-diagonal of the points' bounding box. A point is outside a facet when its
+/// distance exceeds tol; points within tol of the affine span of others do not raise the rank;
+/// adjacent simplices whose opposite vertices lie within tol of each other's plane are merged.
+template <typename Scalar = double>
+struct QuickhullOptions {
+  /// Relative distance tolerance (times the bounding-box half-diagonal R). Must be >= 0.
+  Scalar relative_tolerance = Scalar(64) * std::numeric_limits<Scalar>::epsilon();
+  /// Absolute distance tolerance in the points' units; used instead when > 0.
+  Scalar absolute_tolerance = 0;
+  /// Merge coplanar simplices into true facets (true) or report the simplicial facets (false).
+  bool merge_coplanar = true;
+  /// Build subspace_hull() for lower-dimensional input.
+  bool compute_subspace_hull = true;
+};
+
+template <typename Scalar, int Dim>
+class QuickhullWorkspace;
+template <typename Scalar, int Dim>
+class ConvexHull;
+
+/// Convex hull of `points` (Dim × N, one point per column) by Quickhull.
+/// @return the hull; degenerate input gives a status (see HullStatus), never an exception.
+/// @throws std::invalid_argument if points.rows() != Dim (or outside 1..8 for Eigen::Dynamic),
+///         if a coordinate is NaN or infinite, or if a tolerance option is negative/not finite.
+template <typename Scalar, int Dim, typename Derived>
+[[nodiscard]] ConvexHull<Scalar, Dim> quickhull(const Eigen::MatrixBase<Derived>& points,
+                                                const QuickhullOptions<Scalar>& options = {});
+
+/// Immutable convex hull of a Dim × N point set (one point per column).
+///
+/// Facet f is the half-space n_fᵀx ≤ b_f with unit normal n_f = normals().col(f) and offset
+/// b_f = offsets()(f); every input point satisfies n_fᵀx ≤ b_f + tolerance(). Facets are the
+/// true facets: coplanar simplices are merged, so a facet may have more than Dim vertices.
+/// Indices refer to the columns of the input matrix.
+///
+/// For lower-dimensional input (status kLowerDimensional / kTooFewPoints) there are no facets;
+/// affine_basis() (Dim × r, orthonormal) and affine_origin() describe the affine hull
+/// {origin + B·y}, subspace_hull() is the hull of the projected points y = Bᵀ(x − origin) in
+/// dimension r = affine_rank() (its indices also refer to the original input) and vertices()
+/// are its vertices.
+template <typename Scalar, int Dim>
+class ConvexHull {
+  static_assert(std::is_same<Scalar, float>::value || std::is_same<Scalar, double>::value,
+                "graspkit::ConvexHull: Scalar must be float or double");
+  static_assert(Dim == Eigen::Dynamic || (Dim >= 1 && Dim <= detail::kHullMaxDim),
+                "graspkit::ConvexHull: Dim must be 1..8 or Eigen::Dynamic");
+
+ public:
+  using NormalMatrix = Eigen::Matrix<Scalar, Dim, Eigen::Dynamic>;
+  using OffsetVector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using PointVector = Eigen::Matrix<Scalar, Dim, 1>;
+  using SubspaceHull = ConvexHull<Scalar, Eigen::Dynamic>;
+
+  /// An empty hull (status kEmpty).
+  ConvexHull() = default;
+
+  /// kOk for a full-dimensional hull, otherwise the degeneracy.
+  [[nodiscard]] HullStatus status() const noexcept { return status_; }
+  /// Ambient dimension (the run-time value for Eigen::Dynamic).
+  [[nodiscard]] int dimension() const noexcept { return dim_; }
+  /// Rank of the input's affine hull: dimension() when kOk, -1 for no points.
+  [[nodiscard]] int affine_rank() const noexcept { return rank_; }
+  /// Unit facet normals, Dim × F (outward).
+  [[nodiscard]] const NormalMatrix& normals() const noexcept { return normals_; }
+  /// Facet offsets b (F entries): n_fᵀx ≤ b_f.
+  [[nodiscard]] const OffsetVector& offsets() const noexcept { return offsets_; }
+  /// Hull vertex indices into the input, sorted ascending (extreme points only).
+  [[nodiscard]] const std::vector<int>& vertices() const noexcept { return vertices_; }
+  /// Per facet, its sorted vertex indices (≥ Dim of them).
+  [[nodiscard]] const std::vector<std::vector<int>>& facet_vertices() const noexcept {
+    return facet_vertices_;
+  }
+  /// Per facet, the sorted ids of the facets sharing a ridge with it.
+  [[nodiscard]] const std::vector<std::vector<int>>& facet_neighbors() const noexcept {
+    return facet_neighbors_;
+  }
+  /// Dim-volume of the hull (0 unless kOk; length for Dim = 1).
+  [[nodiscard]] Scalar volume() const noexcept { return volume_; }
+  /// The absolute distance tolerance that was used (see QuickhullOptions).
+  [[nodiscard]] Scalar tolerance() const noexcept { return tol_; }
+  /// Number of facets F.
+  [[nodiscard]] int num_facets() const noexcept { return static_cast<int>(offsets_.size()); }
+  /// Number of simplices of the triangulated boundary before the coplanar merge.
+  [[nodiscard]] int num_simplices() const noexcept { return num_simplices_; }
+  /// min_f b_f: the signed distance from the origin to the boundary when the origin is inside
+  /// (the Ferrari–Canny ε of a wrench hull); +inf when there are no facets.
+  [[nodiscard]] Scalar min_offset() const noexcept {
+    return offsets_.size() ? offsets_.minCoeff() : std::numeric_limits<Scalar>::infinity();
+  }
+  /// Orthonormal basis (Dim × affine_rank()) of the affine hull's directions; the identity
+  /// when kOk, empty for kEmpty.
+  [[nodiscard]] const NormalMatrix& affine_basis() const noexcept { return basis_; }
+  /// A point of the affine hull (an input point); zero for kOk and kEmpty.
+  [[nodiscard]] const PointVector& affine_origin() const noexcept { return origin_; }
+  /// Hull of the points projected onto the affine hull (dimension affine_rank() ≥ 1), with
+  /// indices into the original input; nullptr when kOk, kEmpty, affine rank 0 or disabled.
+  [[nodiscard]] const SubspaceHull* subspace_hull() const noexcept { return subspace_.get(); }
+
+ private:
+  template <typename S, int D>
+  friend class QuickhullWorkspace;
+
+  HullStatus status_ = HullStatus::kEmpty;
+  int dim_ = Dim == Eigen::Dynamic ? 0 : Dim;
+  int rank_ = -1;
+  int num_simplices_ = 0;
+  NormalMatrix normals_;
+  OffsetVector offsets_;
+  std::vector<int> vertices_;
+  std::vector<std::vector<int>> facet_vertices_;
+  std::vector<std::vector<int>> facet_neighbors_;
+  Scalar volume_ = 0;
+  Scalar tol_ = 0;
+  NormalMatrix basis_;
+  PointVector origin_;
+  std::shared_ptr<SubspaceHull> subspace_;
+};
+
+/// Reusable Quickhull state: repeated compute() calls reuse every internal buffer (no heap
+/// traffic once the buffers have grown, except when the facet count changes the size of the
+/// two Eigen output arrays). Not thread-safe; use one workspace per thread.
+template <typename Scalar, int Dim>
+class QuickhullWorkspace {
+ public:
+  using Hull = ConvexHull<Scalar, Dim>;
+
+  /// Computes the hull of `points` (Dim × N, one point per column).
+  /// @return the hull, owned by the workspace and valid until the next compute().
+  /// @throws std::invalid_argument if points.rows() != Dim (or is outside 1..8 for
+  ///         Eigen::Dynamic), if a coordinate is NaN or infinite, or if a tolerance option is
+  ///         negative or not finite.
+  template <typename Derived>
+  const Hull& compute(const Eigen::MatrixBase<Derived>& points,
+                      const QuickhullOptions<Scalar>& options = {}) {
+    static constexpr const char* kFn = "graspkit::QuickhullWorkspace::compute";
+    validate(points, options, kFn);
+    engine_.load(points);
+    run(options, -1);
+    return hull_;
+  }
+
+  /// The hull of the last compute().
+  [[nodiscard]] const Hull& hull() const noexcept { return hull_; }
+
+  /// Moves the last hull out of the workspace.
+  [[nodiscard]] Hull take_hull() { return std::move(hull_); }
+
+  /// Number of points the last compute() could not insert because every attempt produced a
+  /// degenerate horizon (0 in all tests; such points may lie outside by more than tol).
+  [[nodiscard]] int num_skipped_points() const noexcept { return skipped_; }
+
+ private:
+  template <typename S, int D>
+  friend class QuickhullWorkspace;
+  template <typename S, int D, typename Derived>
+  friend ConvexHull<S, D> quickhull(const Eigen::MatrixBase<Derived>&, const QuickhullOptions<S>&);
+  using Engine = detail::QuickhullEngine<Dim>;
+  using Real = double;
+
+  template <typename Derived>
+  static void validate(const Eigen::MatrixBase<Derived>& points,
+                       const QuickhullOptions<Scalar>& options, const char* fn) {
+    if (Dim != Eigen::Dynamic) {
+      detail::require(points.rows() == Dim, fn, "points must have Dim = ", Dim,
+                      " rows (one point per column), got ", points.rows(), " rows");
+    } else {
+      detail::require(points.rows() >= 1 && points.rows() <= detail::kHullMaxDim, fn,
+                      "points.rows() (the dimension) must be in 1..", detail::kHullMaxDim, ", got ",
+                      points.rows());
+    }
+    detail::require(points.cols() < (Eigen::Index{1} << 30), fn,
+                    "too many points: ", points.cols());
+    detail::require_finite(points, fn, "points");
+    detail::require(std::isfinite(options.relative_tolerance) && options.relative_tolerance >= 0,
+                    fn, "options.relative_tolerance must be finite and >= 0, got ",
+                    options.relative_tolerance);
+    detail::require(std::isfinite(options.absolute_tolerance) && options.absolute_tolerance >= 0,
+                    fn, "options.absolute_tolerance must be finite and >= 0, got ",
+                    options.absolute_tolerance);
+  }
+
+  void reset_hull(HullStatus status, int d, int rank, Real tol) {
+    hull_.status_ = status;
+    hull_.dim_ = d;
+    hull_.rank_ = rank;
+    hull_.num_simplices_ = 0;
+    hull_.normals_.resize(d, 0);
+    hull_.offsets_.resize(0);
+    hull_.vertices_.clear();
+    hull_.facet_vertices_.clear();
+    hull_.facet_neighbors_.clear();
+    hull_.volume_ = 0;
+    hull_.tol_ = static_cast<Scalar>(tol);
+    hull_.origin_.setZero(d);
+    if (status == HullStatus::kOk) {
+      hull_.basis_.setIdentity(d, d);
+    } else {
+      hull_.basis_.resize(d, std::max(rank, 0));
+    }
+    if (status == HullStatus::kOk || status == HullStatus::kEmpty) hull_.subspace_.reset();
+  }
+
+  /// Runs on the loaded engine; forced_tol > 0 overrides the options' tolerance.
+  void run(const QuickhullOptions<Scalar>& options, Real forced_tol) {
+    const int d = engine_.dim();
+    const int n = engine_.num_points();
+    skipped_ = 0;
+    if (n == 0) {
+      reset_hull(HullStatus::kEmpty, d, -1, 0);
+      return;
+    }
+    Real maxabs = 0, radius = 0;
+    engine_.extent(&maxabs, &radius);
+    Real tol = forced_tol;
+    if (!(tol > 0)) {
+      if (options.absolute_tolerance > 0) {
+        tol = static_cast<Real>(options.absolute_tolerance);
+      } else {
+        tol = static_cast<Real>(options.relative_tolerance) * radius +
+              8 * d * std::numeric_limits<Real>::epsilon() * maxabs;
+      }
+    }
+    if constexpr (Dim == 1 || Dim == Eigen::Dynamic) {
+      if (d == 1) {
+        run_1d(tol);
+        return;
+      }
+    }
+    const int rank = engine_.compute_rank(tol);
+    if (rank == d) {
+      reset_hull(HullStatus::kOk, d, d, tol);
+      skipped_ = engine_.build(tol);
+      extract(options, tol);
+      return;
+    }
+    const HullStatus status = n < d + 1 ? HullStatus::kTooFewPoints : HullStatus::kLowerDimensional;
+    reset_hull(status, d, rank, tol);
+    const int* piv = engine_.pivots();
+    const Real* basis = engine_.basis();
+    const Real* x0 = engine_.point(piv[0]);
+    for (int i = 0; i < d; ++i) hull_.origin_(i) = static_cast<Scalar>(x0[i]);
+    for (int k = 0; k < rank; ++k)
+      for (int i = 0; i < d; ++i) hull_.basis_(i, k) = static_cast<Scalar>(basis[k * d + i]);
+    if (rank == 0 || !options.compute_subspace_hull) {
+      hull_.subspace_.reset();
+      if (rank == 0) {
+        hull_.vertices_.push_back(piv[0]);
+      } else {
+        for (int k = 0; k <= rank; ++k) hull_.vertices_.push_back(piv[k]);
+        std::sort(hull_.vertices_.begin(), hull_.vertices_.end());
+      }
+      return;
+    }
+    if (!sub_) sub_ = std::make_unique<QuickhullWorkspace<Scalar, Eigen::Dynamic>>();
+    auto& se = sub_->engine_;
+    se.load_raw(rank, n);
+    Real* y = se.raw_points();
+    for (int j = 0; j < n; ++j) {
+      const Real* x = engine_.point(j);
+      for (int k = 0; k < rank; ++k) {
+        const Real* e = basis + k * d;
+        Real s = 0;
+        for (int i = 0; i < d; ++i) s += e[i] * (x[i] - x0[i]);
+        y[static_cast<std::size_t>(j) * rank + k] = s;
+      }
+    }
+    sub_->run(options, tol);
+    skipped_ = sub_->skipped_;
+    if (!hull_.subspace_ || hull_.subspace_.use_count() > 1)
+      hull_.subspace_ = std::make_shared<ConvexHull<Scalar, Eigen::Dynamic>>();
+    *hull_.subspace_ = sub_->hull_;
+    hull_.vertices_ = sub_->hull_.vertices_;
+  }
+
+  void run_1d(Real tol) {
+    if constexpr (Dim != 1 && Dim != Eigen::Dynamic) {
+      (void)tol;
+    } else {
+      run_1d_impl(tol);
+    }
+  }
+
+  template <int D = Dim>
+  void run_1d_impl(Real tol) {
+    const int n = engine_.num_points();
+    int lo = 0, hi = 0;
+    for (int j = 1; j < n; ++j) {
+      if (engine_.point(j)[0] < engine_.point(lo)[0]) lo = j;
+      if (engine_.point(j)[0] > engine_.point(hi)[0]) hi = j;
+    }
+    const Real xlo = engine_.point(lo)[0], xhi = engine_.point(hi)[0];
+    if (!(xhi - xlo > tol)) {
+      reset_hull(n < 2 ? HullStatus::kTooFewPoints : HullStatus::kLowerDimensional, 1, 0, tol);
+      hull_.origin_(0) = static_cast<Scalar>(xlo);
+      hull_.vertices_.push_back(lo);
+      return;
+    }
+    reset_hull(HullStatus::kOk, 1, 1, tol);
+    hull_.normals_.resize(1, 2);
+    hull_.normals_(0, 0) = Scalar(1);
+    hull_.normals_(0, 1) = Scalar(-1);
+    hull_.offsets_.resize(2);
+    hull_.offsets_(0) = static_cast<Scalar>(xhi);
+    hull_.offsets_(1) = static_cast<Scalar>(-xlo);
+    hull_.facet_vertices_.resize(2);
+    hull_.facet_vertices_[0].assign(1, hi);
+    hull_.facet_vertices_[1].assign(1, lo);
+    hull_.facet_neighbors_.resize(2);
+    hull_.facet_neighbors_[0].assign(1, 1);
+    hull_.facet_neighbors_[1].assign(1, 0);
+    hull_.vertices_ = {std::min(lo, hi), std::max(lo, hi)};
+    hull_.volume_ = static_cast<Scalar>(xhi - xlo);
+    hull_.num_simplices_ = 2;
+  }
+
+  int find(int a) {
+    while (parent_[a] != a) {
+      parent_[a] = parent_[parent_[a]];
+      a = parent_[a];
+    }
+    return a;
+  }
+
+  /// Turns the engine's simplices into true facets.
+  void extract(const QuickhullOptions<Scalar>& options, Real tol) {
+    using LD = long double;
+    const int d = engine_.dim();
+    const int n = engine_.num_points();
+    const int cap = engine_.facet_capacity();
+    loc_.assign(static_cast<std::size_t>(cap), -1);
+    simp_.clear();
+    for (int f = 0; f < cap; ++f)
+      if (engine_.alive(f)) {
+        loc_[f] = static_cast<int>(simp_.size());
+        simp_.push_back(f);
+      }
+    const int s = static_cast<int>(simp_.size());
+    hull_.num_simplices_ = s;
+    parent_.resize(static_cast<std::size_t>(s));
+    for (int a = 0; a < s; ++a) parent_[a] = a;
+    // 1. merge coplanar neighbours
+    if (options.merge_coplanar) {
+      for (int a = 0; a < s; ++a) {
+        const int f = simp_[a];
+        const int* nb = engine_.fnbrs(f);
+        for (int k = 0; k < d; ++k) {
+          const int g = nb[k];
+          const int b = loc_[g];
+          if (b <= a) continue;
+          const int* gnb = engine_.fnbrs(g);
+          int l = 0;
+          while (l < d && gnb[l] != f) ++l;
+          GRASPKIT_DEMAND(l < d);
+          const Real da = engine_.distance(g, engine_.point(engine_.fverts(f)[k]));
+          const Real db = engine_.distance(f, engine_.point(engine_.fverts(g)[l]));
+          bool coplanar = std::abs(da) <= tol && std::abs(db) <= tol;
+          if (!coplanar) {
+            // nearly parallel planes: decide on the d+1 points with a well-conditioned plane
+            Real cosang = 0;
+            for (int i = 0; i < d; ++i) cosang += engine_.fnormal(f)[i] * engine_.fnormal(g)[i];
+            if (cosang > 1 - 1e-6) coplanar = pair_coplanar(f, k, g, l, d, tol);
+          }
+          if (coplanar) {
+            const int ra = find(a), rb = find(b);
+            if (ra != rb) parent_[std::max(ra, rb)] = std::min(ra, rb);
+          }
+        }
+      }
+    }
+    // 2. group ids in order of first appearance
+    group_.assign(static_cast<std::size_t>(s), -1);
+    int num_groups = 0;
+    for (int a = 0; a < s; ++a) {
+      const int r = find(a);
+      if (group_[r] < 0) group_[r] = num_groups++;
+      group_[a] = group_[r];
+    }
+    // 3. simplices bucketed by group; each group's sorted vertex set (stamps, no global sort)
+    group_begin_.assign(static_cast<std::size_t>(num_groups) + 1, 0);
+    for (int a = 0; a < s; ++a) ++group_begin_[static_cast<std::size_t>(group_[a]) + 1];
+    for (int g = 0; g < num_groups; ++g) group_begin_[g + 1] += group_begin_[g];
+    gsimp_.resize(static_cast<std::size_t>(s));
+    cursor_.assign(group_begin_.begin(), group_begin_.end() - 1);
+    for (int a = 0; a < s; ++a) gsimp_[static_cast<std::size_t>(cursor_[group_[a]]++)] = a;
+    vmark_.assign(static_cast<std::size_t>(n), -1);
+    gv_.clear();
+    gvbegin_.assign(static_cast<std::size_t>(num_groups) + 1, 0);
+    for (int g = 0; g < num_groups; ++g) {
+      const std::size_t start = gv_.size();
+      for (int t = group_begin_[g]; t < group_begin_[g + 1]; ++t) {
+        const int* v = engine_.fverts(simp_[gsimp_[t]]);
+        for (int k = 0; k < d; ++k)
+          if (vmark_[v[k]] != g) {
+            vmark_[v[k]] = g;
+            gv_.push_back(v[k]);
+          }
+      }
+      std::sort(gv_.begin() + static_cast<std::ptrdiff_t>(start), gv_.end());
+      gvbegin_[g + 1] = static_cast<int>(gv_.size());
+    }
+    // 4. refit every group's plane in long double: QR null vector of the best-conditioned
+    //    d-subset of the group's vertices (greedy max-volume pivoting); if some vertex of the
+    //    group deviates from that plane, a least-squares fit (SVD) over all of them.
+    gnormal_.resize(static_cast<std::size_t>(num_groups) * d);
+    goffset_.resize(static_cast<std::size_t>(num_groups));
+    const Real* c = engine_.interior();
+    for (int g = 0; g < num_groups; ++g) {
+      const int b0 = gvbegin_[g], b1 = gvbegin_[g + 1];
+      const int m = b1 - b0;
+      const int* gv = gv_.data() + b0;
+      LD nrm[detail::kHullMaxDim];
+      int sub[detail::kHullMaxDim];
+      if (m == d) {
+        for (int k = 0; k < d; ++k) sub[k] = gv[k];
+      } else {
+        select_subset(gv, m, d, sub);
+      }
+      {
+        // double QR when the subset is well conditioned, long double otherwise
+        Real ad[detail::kHullMaxDim * detail::kHullMaxDim];
+        Real nd[detail::kHullMaxDim];
+        const Real* x0 = engine_.point(sub[0]);
+        Real emax = 0;
+        for (int k = 1; k < d; ++k) {
+          const Real* xk = engine_.point(sub[k]);
+          for (int i = 0; i < d; ++i) {
+            ad[(k - 1) * d + i] = xk[i] - x0[i];
+            emax = std::max(emax, std::abs(ad[(k - 1) * d + i]));
+          }
+        }
+        const Real rmin = detail::householder_null_vector(ad, d, nd);
+        if (rmin > 1e-3 * emax) {
+          for (int i = 0; i < d; ++i) nrm[i] = nd[i];
+        } else {
+          LD a[detail::kHullMaxDim * detail::kHullMaxDim];
+          for (int k = 1; k < d; ++k) {
+            const Real* xk = engine_.point(sub[k]);
+            for (int i = 0; i < d; ++i)
+              a[(k - 1) * d + i] = static_cast<LD>(xk[i]) - static_cast<LD>(x0[i]);
+          }
+          detail::householder_null_vector(a, d, nrm);
+        }
+      }
+      LD lo = 0, hi = 0;
+      for (int t = 0; t < m; ++t) {
+        const Real* x = engine_.point(gv[t]);
+        LD dot = 0;
+        for (int i = 0; i < d; ++i) dot += nrm[i] * static_cast<LD>(x[i]);
+        if (t == 0 || dot < lo) lo = dot;
+        if (t == 0 || dot > hi) hi = dot;
+      }
+      if (m > d && hi - lo > static_cast<LD>(tol) / 4) {
+        LD mean[detail::kHullMaxDim] = {};
+        for (int t = 0; t < m; ++t) {
+          const Real* x = engine_.point(gv[t]);
+          for (int i = 0; i < d; ++i) mean[i] += static_cast<LD>(x[i]);
+        }
+        for (int i = 0; i < d; ++i) mean[i] /= static_cast<LD>(m);
+        LD r[detail::kHullMaxDim * detail::kHullMaxDim] = {};
+        LD row[detail::kHullMaxDim];
+        for (int t = 0; t < m; ++t) {
+          const Real* x = engine_.point(gv[t]);
+          for (int i = 0; i < d; ++i) row[i] = static_cast<LD>(x[i]) - mean[i];
+          detail::givens_add_row(r, d, row);
+        }
+        detail::smallest_right_singular_vector(r, d, nrm);
+        LD nn = 0;
+        for (int i = 0; i < d; ++i) nn += nrm[i] * nrm[i];
+        nn = 1 / std::sqrt(nn);
+        for (int i = 0; i < d; ++i) nrm[i] *= nn;
+        for (int t = 0; t < m; ++t) {
+          const Real* x = engine_.point(gv[t]);
+          LD dot = 0;
+          for (int i = 0; i < d; ++i) dot += nrm[i] * static_cast<LD>(x[i]);
+          if (t == 0 || dot < lo) lo = dot;
+          if (t == 0 || dot > hi) hi = dot;
+        }
+      }
+      LD side = 0;
+      for (int i = 0; i < d; ++i) side += nrm[i] * static_cast<LD>(c[i]);
+      LD off = hi;
+      if (side > 0.5L * (lo + hi)) {
+        for (int i = 0; i < d; ++i) nrm[i] = -nrm[i];
+        off = -lo;
+      }
+      for (int i = 0; i < d; ++i) gnormal_[static_cast<std::size_t>(g) * d + i] = nrm[i];
+      goffset_[g] = off;
+    }
+    // 5. redundant (non-extreme) vertices: fewer than d incident facets, or incident normals
+    //    of rank < d. Incidences bucketed by vertex (counting sort).
+    vbegin_.assign(static_cast<std::size_t>(n) + 1, 0);
+    for (const int v : gv_) ++vbegin_[static_cast<std::size_t>(v) + 1];
+    for (int v = 0; v < n; ++v) vbegin_[v + 1] += vbegin_[v];
+    incid_.resize(gv_.size());
+    cursor_.assign(vbegin_.begin(), vbegin_.end() - 1);
+    for (int g = 0; g < num_groups; ++g)
+      for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t)
+        incid_[static_cast<std::size_t>(cursor_[gv_[t]]++)] = g;
+    redundant_.assign(static_cast<std::size_t>(n), 0);
+    hull_.vertices_.clear();
+    // incident normals differing by less than ~8 tol / R are indistinguishable
+    Real maxabs = 0, radius = 0;
+    engine_.extent(&maxabs, &radius);
+    const Real span_tol =
+        std::min(Real(1e-6), std::max(Real(1e-13), 8 * tol / std::max(radius, tol)));
+    for (int v = 0; v < n; ++v) {
+      const int count = vbegin_[v + 1] - vbegin_[v];
+      if (count == 0) continue;
+      bool extreme = count >= d;
+      if (extreme && d >= 4) extreme = normals_span(vbegin_[v], vbegin_[v + 1], d, span_tol);
+      if (!extreme) {
+        redundant_[static_cast<std::size_t>(v)] = 1;
+      } else {
+        hull_.vertices_.push_back(v);
+      }
+    }
+    // 6. output
+    hull_.normals_.resize(d, num_groups);
+    hull_.offsets_.resize(num_groups);
+    hull_.facet_vertices_.resize(static_cast<std::size_t>(num_groups));
+    hull_.facet_neighbors_.resize(static_cast<std::size_t>(num_groups));
+    gmark_.assign(static_cast<std::size_t>(num_groups), -1);
+    for (int g = 0; g < num_groups; ++g) {
+      for (int i = 0; i < d; ++i)
+        hull_.normals_(i, g) = static_cast<Scalar>(gnormal_[static_cast<std::size_t>(g) * d + i]);
+      hull_.offsets_(g) = static_cast<Scalar>(goffset_[g]);
+      auto& fv = hull_.facet_vertices_[g];
+      fv.clear();
+      for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) {
+        const int v = gv_[t];
+        if (!redundant_[v]) fv.push_back(v);
+      }
+      auto& fn = hull_.facet_neighbors_[g];
+      fn.clear();
+      for (int t = group_begin_[g]; t < group_begin_[g + 1]; ++t) {
+        const int* nb = engine_.fnbrs(simp_[gsimp_[t]]);
+        for (int k = 0; k < d; ++k) {
+          const int gb = group_[loc_[nb[k]]];
+          if (gb != g && gmark_[gb] != g) {
+            gmark_[gb] = g;
+            fn.push_back(gb);
+          }
+        }
+      }
+      std::sort(fn.begin(), fn.end());
+    }
+    // 7. volume: cones from the interior point over the simplices
+    Real vol = 0;
+    Real fact = 1;
+    for (int k = 2; k <= d; ++k) fact *= k;
+    for (int a = 0; a < s; ++a) {
+      const int* v = engine_.fverts(simp_[a]);
+      Real m[detail::kHullMaxDim * detail::kHullMaxDim];
+      for (int k = 0; k < d; ++k) {
+        const Real* x = engine_.point(v[k]);
+        for (int i = 0; i < d; ++i) m[k * d + i] = x[i] - c[i];
+      }
+      vol += std::abs(detail::small_determinant(m, d));
+    }
+    hull_.volume_ = static_cast<Scalar>(vol / fact);
+  }
+
+  /// True if the d+1 vertices of adjacent simplices f and g lie within tol of the long-double
+  /// plane through their best-conditioned d-subset.
+  bool pair_coplanar(int f, int k, int g, int l, int d, Real tol) {
+    using LD = long double;
+    int pts[detail::kHullMaxDim + 1];
+    for (int i = 0; i < d; ++i) pts[i] = engine_.fverts(f)[i];
+    pts[d] = engine_.fverts(g)[l];
+    (void)k;
+    int sub[detail::kHullMaxDim];
+    select_subset(pts, d + 1, d, sub);
+    LD a[detail::kHullMaxDim * detail::kHullMaxDim];
+    LD nrm[detail::kHullMaxDim];
+    const Real* x0 = engine_.point(sub[0]);
+    for (int j = 1; j < d; ++j) {
+      const Real* xj = engine_.point(sub[j]);
+      for (int i = 0; i < d; ++i)
+        a[(j - 1) * d + i] = static_cast<LD>(xj[i]) - static_cast<LD>(x0[i]);
+    }
+    detail::householder_null_vector(a, d, nrm);
+    LD lo = 0, hi = 0;
+    for (int j = 0; j <= d; ++j) {
+      const Real* x = engine_.point(pts[j]);
+      LD dot = 0;
+      for (int i = 0; i < d; ++i) dot += nrm[i] * static_cast<LD>(x[i]);
+      if (j == 0 || dot < lo) lo = dot;
+      if (j == 0 || dot > hi) hi = dot;
+    }
+    return hi - lo <= static_cast<LD>(tol);
+  }
+
+  /// Greedy max-volume choice of d of the m group vertices gv (pivoted Gram–Schmidt with
+  /// residuals updated in place, O(m·d²)).
+  void select_subset(const int* gv, int m, int d, int* sub) {
+    res_.resize(static_cast<std::size_t>(m) * d);
+    Real* res = res_.data();
+    const Real* x0 = engine_.point(gv[0]);
+    for (int t = 0; t < m; ++t) {
+      const Real* x = engine_.point(gv[t]);
+      for (int i = 0; i < d; ++i) res[t * d + i] = x[i] - x0[i];
+    }
+    sub[0] = gv[0];
+    for (int k = 1; k < d; ++k) {
+      int best = 1;
+      Real best2 = -1;
+      for (int t = 1; t < m; ++t) {
+        const Real* r = res + t * d;
+        Real n2 = 0;
+        for (int i = 0; i < d; ++i) n2 += r[i] * r[i];
+        if (n2 > best2) {
+          best2 = n2;
+          best = t;
+        }
+      }
+      sub[k] = gv[best];
+      if (k == d - 1 || !(best2 > 0)) {
+        if (k < d - 1) {  // degenerate group: fill with the remaining vertices
+          for (int j = k + 1; j < d; ++j) sub[j] = gv[std::min(j, m - 1)];
+        }
+        break;
+      }
+      Real e[detail::kHullMaxDim];
+      const Real inv = 1 / std::sqrt(best2);
+      for (int i = 0; i < d; ++i) e[i] = res[best * d + i] * inv;
+      for (int t = 1; t < m; ++t) {
+        Real* r = res + t * d;
+        Real sdot = 0;
+        for (int i = 0; i < d; ++i) sdot += e[i] * r[i];
+        for (int i = 0; i < d; ++i) r[i] -= sdot * e[i];
+      }
+    }
+  }
+
+  /// True if the normals of the groups incid_[t..u) span R^d (Gram–Schmidt residual > span_tol).
+  bool normals_span(int t, int u, int d, Real span_tol) const {
+    Real q[detail::kHullMaxDim * detail::kHullMaxDim];
+    int r = 0;
+    for (int w = t; w < u && r < d; ++w) {
+      const int g = incid_[static_cast<std::size_t>(w)];
+      Real* e = q + r * d;
+      for (int i = 0; i < d; ++i)
+        e[i] = static_cast<Real>(gnormal_[static_cast<std::size_t>(g) * d + i]);
+      for (int k = 0; k < r; ++k) {  // one modified Gram–Schmidt pass decides the rank
+        const Real* f = q + k * d;
+        Real sdot = 0;
+        for (int i = 0; i < d; ++i) sdot += f[i] * e[i];
+        for (int i = 0; i < d; ++i) e[i] -= sdot * f[i];
+      }
+      Real nn = 0;
+      for (int i = 0; i < d; ++i) nn += e[i] * e[i];
+      nn = std::sqrt(nn);
+      if (nn > span_tol) {
+        for (int i = 0; i < d; ++i) e[i] /= nn;
+        ++r;
+      }
+    }
+    return r == d;
+  }
+
+  Engine engine_;
+  Hull hull_;
+  int skipped_ = 0;
+  std::unique_ptr<QuickhullWorkspace<Scalar, Eigen::Dynamic>> sub_;
+  std::vector<int> loc_, simp_, parent_, group_, group_begin_, gv_, gvbegin_, gsimp_, cursor_,
+      vmark_, vbegin_, incid_, gmark_;
+  std::vector<long double> gnormal_, goffset_;
+  std::vector<Real> res_;
+  std::vector<unsigned char> redundant_;
+};
+
+template <typename Scalar, int Dim, typename Derived>
+ConvexHull<Scalar, Dim> quickhull(const Eigen::MatrixBase<Derived>& points,
+                                  const QuickhullOptions<Scalar>& options) {
+  QuickhullWorkspace<Scalar, Dim> ws;
+  static constexpr const char* kFn = "graspkit::quickhull";
+  QuickhullWorkspace<Scalar, Dim>::validate(points, options, kFn);
+  ws.engine_.load(points);
+  ws.run(options, -1);
+  return ws.take_hull();
+}
+
+/// quickhull() with Scalar and Dim taken from the argument's type.
+template <typename Derived>
+[[nodiscard]] ConvexHull<typename Derived::Scalar, Derived::RowsAtCompileTime> quickhull(
+    const Eigen::MatrixBase<Derived>& points,
+    const QuickhullOptions<typename Derived::Scalar>& options = {}) {
+  return quickhull<typename Derived::Scalar, Derived::RowsAtCompileTime>(points, options);
+}
+
+}  // namespace graspkit

@@ -1,0 +1,210 @@
+#pragma once
+
+// Test helpers of the Quickhull tests (hull engineer): a brute-force facet oracle and small
+// point-set builders. Independent of graspkit's hull code.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace graspkit {
+namespace test {
+
+/// A supporting hyperplane nᵀx ≤ b found by brute force, with the points lying on it.
+struct BruteFacet {
+  Eigen::VectorXd normal;
+  double offset = 0;
+  std::vector<int> on_plane;
+};
+
+/// All facet hyperplanes of conv(points) by enumerating every Dim-subset: a subset spanning a
+/// (Dim−1)-flat whose hyperplane has every point on one side (within tol) gives a facet plane.
+/// Duplicate planes are removed. Cost C(N, Dim)·N·Dim.
+inline std::vector<BruteFacet> brute_force_facets(const Eigen::MatrixXd& points, double tol) {
+  const int d = static_cast<int>(points.rows());
+  const int n = static_cast<int>(points.cols());
+  std::vector<BruteFacet> out;
+  std::vector<int> idx(static_cast<std::size_t>(d));
+  std::function<void(int, int)> rec = [&](int start, int depth) {
+    if (depth == d) {
+      Eigen::MatrixXd e(d, d - 1);
+      for (int k = 1; k < d; ++k) e.col(k - 1) = points.col(idx[k]) - points.col(idx[0]);
+      Eigen::JacobiSVD<Eigen::MatrixXd> svd(e.transpose(), Eigen::ComputeFullV);
+      const Eigen::VectorXd sv = svd.singularValues();
+      if (d > 1 && sv(d - 2) <= 1e-9 * std::max(1.0, sv(0))) return;
+      Eigen::VectorXd nrm = svd.matrixV().col(d - 1);
+      double b = nrm.dot(points.col(idx[0]));
+      const Eigen::VectorXd dist = (nrm.transpose() * points).transpose().array() - b;
+      if (dist.maxCoeff() > tol) {
+        if (dist.minCoeff() < -tol) return;
+        nrm = -nrm;
+        b = -b;
+      }
+      for (const auto& f : out)
+        if ((f.normal - nrm).norm() < 1e-7 && std::abs(f.offset - b) < 1e-7) return;
+      BruteFacet f;
+      f.normal = nrm;
+      f.offset = b;
+      for (int j = 0; j < n; ++j)
+        if (std::abs(nrm.dot(points.col(j)) - b) <= tol) f.on_plane.push_back(j);
+      out.push_back(f);
+      return;
+    }
+    for (int i = start; i < n; ++i) {
+      idx[static_cast<std::size_t>(depth)] = i;
+      rec(i + 1, depth + 1);
+    }
+  };
+  rec(0, 0);
+  return out;
+}
+
+/// Every hull facet matches one brute-force plane (normal and offset within `plane_tol`) and
+/// the facet counts agree; facet vertices lie on the matched plane.
+template <typename Hull>
+::testing::AssertionResult matches_brute_force(const Eigen::MatrixXd& points, const Hull& hull,
+                                               double tol, double plane_tol) {
+  const auto brute = brute_force_facets(points, tol);
+  std::ostringstream err;
+  if (static_cast<int>(brute.size()) != hull.num_facets())
+    err << "facet count " << hull.num_facets() << " vs brute force " << brute.size() << "; ";
+  std::vector<int> used(brute.size(), 0);
+  for (int f = 0; f < hull.num_facets(); ++f) {
+    const Eigen::VectorXd nf = hull.normals().col(f).template cast<double>();
+    const double bf = static_cast<double>(hull.offsets()(f));
+    int match = -1;
+    for (std::size_t k = 0; k < brute.size(); ++k)
+      if ((brute[k].normal - nf).norm() < plane_tol && std::abs(brute[k].offset - bf) < plane_tol)
+        match = static_cast<int>(k);
+    if (match < 0) {
+      err << "facet " << f << " (b=" << bf << ") matches no brute-force plane; ";
+      continue;
+    }
+    ++used[static_cast<std::size_t>(match)];
+    for (const int v : hull.facet_vertices()[static_cast<std::size_t>(f)]) {
+      const auto& on = brute[static_cast<std::size_t>(match)].on_plane;
+      if (!std::binary_search(on.begin(), on.end(), v))
+        err << "vertex " << v << " of facet " << f << " is off its plane; ";
+    }
+  }
+  for (std::size_t k = 0; k < brute.size(); ++k)
+    if (used[k] != 1) err << "brute plane " << k << " matched " << used[k] << " times; ";
+  if (err.str().empty()) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << err.str();
+}
+
+/// Regular grid {0..k-1}^dim scaled to [-1, 1]^dim (massively coplanar and cospherical).
+inline Eigen::MatrixXd grid(int dim, int k) {
+  int n = 1;
+  for (int i = 0; i < dim; ++i) n *= k;
+  Eigen::MatrixXd p(dim, n);
+  for (int j = 0; j < n; ++j) {
+    int r = j;
+    for (int i = 0; i < dim; ++i) {
+      p(i, j) = -1.0 + 2.0 * (r % k) / (k - 1);
+      r /= k;
+    }
+  }
+  return p;
+}
+
+/// The 6-D primitive wrenches of contacts (positions p_i, inward normals n_i): m cone edges
+/// f_j = n + mu (cos t1 + sin t2), wrench [f; s · p × f], plus [0; ±c n] when c > 0.
+inline Eigen::MatrixXd wrench_set(const std::vector<Eigen::Vector3d>& pos,
+                                  const std::vector<Eigen::Vector3d>& nrm, double mu, int m,
+                                  double torsion, double torque_scale) {
+  const int per = m + (torsion > 0 ? 2 : 0);
+  Eigen::MatrixXd w(6, per * static_cast<int>(pos.size()));
+  int col = 0;
+  const double pi = 3.14159265358979323846;
+  for (std::size_t i = 0; i < pos.size(); ++i) {
+    const Eigen::Vector3d n = nrm[i].normalized();
+    Eigen::Index k = 0;
+    n.cwiseAbs().minCoeff(&k);
+    const Eigen::Vector3d t1 = n.cross(Eigen::Vector3d::Unit(k)).normalized();
+    const Eigen::Vector3d t2 = n.cross(t1);
+    for (int j = 0; j < m; ++j) {
+      const double a = 2 * pi * j / m;
+      const Eigen::Vector3d f = n + mu * (std::cos(a) * t1 + std::sin(a) * t2);
+      w.col(col).head<3>() = f;
+      w.col(col).tail<3>() = torque_scale * pos[i].cross(f);
+      ++col;
+    }
+    if (torsion > 0) {
+      w.col(col).head<3>().setZero();
+      w.col(col++).tail<3>() = torsion * n;
+      w.col(col).head<3>().setZero();
+      w.col(col++).tail<3>() = -torsion * n;
+    }
+  }
+  return w;
+}
+
+/// The Dex-Net two-soft-finger box set of the issue (20 wrenches, exact ε 0.0390986298).
+inline Eigen::MatrixXd dexnet_set() {
+  const double pi = 3.14159265358979323846;
+  return wrench_set({Eigen::Vector3d(0.025, 0, 0), Eigen::Vector3d(-0.025, 0, 0)},
+                    {Eigen::Vector3d(-1, 0, 0), Eigen::Vector3d(1, 0, 0)}, 0.5, 8,
+                    pi * 0.005 * 0.005 * 0.5 * 1000, 1000);
+}
+
+/// k random contacts on the unit sphere with inward normals.
+template <typename Rng>
+Eigen::MatrixXd sphere_grasp(int k, Rng& rng, double mu, int m, double torsion) {
+  std::normal_distribution<double> g;
+  std::vector<Eigen::Vector3d> pos, nrm;
+  for (int i = 0; i < k; ++i) {
+    Eigen::Vector3d u(g(rng), g(rng), g(rng));
+    u.normalize();
+    pos.push_back(u);
+    nrm.push_back(-u);
+  }
+  return wrench_set(pos, nrm, mu, m, torsion, 1.0);
+}
+
+/// n points uniform in the unit ball (dim-D).
+template <typename Rng>
+Eigen::MatrixXd ball(int dim, int n, Rng& rng) {
+  std::normal_distribution<double> g;
+  std::uniform_real_distribution<double> u(0, 1);
+  Eigen::MatrixXd p(dim, n);
+  for (int j = 0; j < n; ++j) {
+    Eigen::VectorXd x(dim);
+    for (int i = 0; i < dim; ++i) x(i) = g(rng);
+    p.col(j) = x.normalized() * std::pow(u(rng), 1.0 / dim);
+  }
+  return p;
+}
+
+/// n points on the unit sphere (dim-D).
+template <typename Rng>
+Eigen::MatrixXd sphere(int dim, int n, Rng& rng) {
+  std::normal_distribution<double> g;
+  Eigen::MatrixXd p(dim, n);
+  for (int j = 0; j < n; ++j) {
+    Eigen::VectorXd x(dim);
+    for (int i = 0; i < dim; ++i) x(i) = g(rng);
+    p.col(j) = x.normalized();
+  }
+  return p;
+}
+
+/// n points uniform in [-1, 1]^dim.
+template <typename Rng>
+Eigen::MatrixXd cube(int dim, int n, Rng& rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::MatrixXd p(dim, n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < dim; ++i) p(i, j) = u(rng);
+  return p;
+}
+
+}  // namespace test
+}  // namespace graspkit

@@ -1,0 +1,152 @@
+#pragma once
+
+/// @file
+/// Shared driver of the differential Quickhull-vs-Qhull tests: runs graspkit's quickhull on the
+/// points cast to Scalar, Qhull on the same (rounded) values in double, the independent hull
+/// checker on graspkit's hull and compare_with_qhull() on the pair.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <initializer_list>
+#include <limits>
+#include <random>
+#include <string>
+#include <type_traits>
+
+#include "graspkit/geometry/quickhull.hpp"
+#include "support/hull_checker.hpp"
+#include "support/hull_compare.hpp"
+#include "support/point_sets.hpp"
+#include "support/qhull_oracle.hpp"
+
+namespace graspkit {
+namespace test {
+
+/// Checker options for a graspkit hull: containment/support within its own tolerance (plus
+/// rounding of the Scalar output), coplanarity threshold half of it.
+template <typename Hull>
+HullCheckOptions checker_options_for(const Eigen::MatrixXd& points, const Hull& hull) {
+  using Scalar = typename std::decay_t<decltype(hull.offsets())>::Scalar;
+  HullCheckOptions c;
+  const double scale = points.cwiseAbs().maxCoeff();
+  const double out_round = 8 * std::numeric_limits<Scalar>::epsilon() * scale;
+  c.tolerance = 1.01 * static_cast<double>(hull.tolerance()) + out_round;
+  c.coplanar_tolerance = 0.5 * static_cast<double>(hull.tolerance());
+  c.normal_tolerance = 64 * std::numeric_limits<Scalar>::epsilon();
+  return c;
+}
+
+/// Runs both hulls and every check; `o` sets the comparison tolerances.
+template <typename Scalar, int Dim>
+void expect_matches_qhull(const Eigen::MatrixXd& points_in, const std::string& what,
+                          const HullCompareOptions& o = {}) {
+  using PointMatrix = Eigen::Matrix<Scalar, Dim, Eigen::Dynamic>;
+  const PointMatrix p = points_in.cast<Scalar>();
+  const Eigen::MatrixXd pd = p.template cast<double>();
+  const auto hull = quickhull<Scalar, Dim>(p);
+  const QhullHull q = qhull_hull(pd);
+  ASSERT_TRUE(q.ok()) << what << ": Qhull failed: " << q.message;
+  ASSERT_EQ(hull.status(), HullStatus::kOk) << what;
+  EXPECT_EQ(hull.affine_rank(), static_cast<int>(pd.rows())) << what;
+  EXPECT_TRUE(check_hull_object(pd, hull, checker_options_for(pd, hull))) << what;
+  HullCompareOptions oo = o;
+  if (!oo.exact_structure && !(oo.distance_tolerance > 0)) {
+    oo.distance_tolerance = 2.0 * static_cast<double>(hull.tolerance());
+  }
+  EXPECT_TRUE(compare_with_qhull(pd, hull, q, oo)) << what;
+}
+
+/// Options for float hulls: planes and ε agree to float rounding of the output and tolerance.
+inline HullCompareOptions float_compare_options() {
+  HullCompareOptions o;
+  o.normal_tolerance = 1e-4;
+  o.offset_tolerance = 1e-4;
+  o.epsilon_tolerance = 1e-4;
+  o.volume_tolerance = 1e-4;
+  o.verdict_margin = 1e-4;
+  o.exact_structure = false;
+  o.distance_tolerance = 0;  // set by callers from hull.tolerance() when needed
+  return o;
+}
+
+/// Ball, sphere and cube sets of the given sizes in dimension d (Dim fixed or Dynamic).
+template <int Dim>
+void differential_random_sets(int d, std::initializer_list<int> sizes, unsigned seed) {
+  std::mt19937 rng{seed};
+  for (int n : sizes) {
+    const std::string tag =
+        std::to_string(d) + "-D n=" + std::to_string(n) + " seed " + std::to_string(seed);
+    expect_matches_qhull<double, Dim>(ball_points(d, n, rng), "ball " + tag);
+    expect_matches_qhull<double, Dim>(sphere_points(d, n, rng), "sphere " + tag);
+    expect_matches_qhull<double, Dim>(cube_points(d, n, rng), "cube " + tag);
+  }
+}
+
+/// Exactly coplanar sets (cube surface with corners, 3^d grid, cross-polytope) and a rotated
+/// cube surface (coplanar up to rounding) in dimension d.
+template <int Dim>
+void differential_coplanar_sets(int d, unsigned seed) {
+  std::mt19937 rng{seed};
+  const std::string tag = std::to_string(d) + "-D seed " + std::to_string(seed);
+  expect_matches_qhull<double, Dim>(cube_surface_points(d, 60, rng), "cube surface " + tag);
+  HullCompareOptions grid_options;
+  grid_options.allow_extra_qhull_vertices = true;  // Qhull keeps face centres in 6-D
+  expect_matches_qhull<double, Dim>(grid_points(d, 3), "grid 3^d " + tag, grid_options);
+  expect_matches_qhull<double, Dim>(cross_polytope_points(d), "cross polytope " + tag);
+  const Eigen::MatrixXd r = random_rotation(d, rng) * cube_surface_points(d, 40, rng);
+  expect_matches_qhull<double, Dim>(r, "rotated cube surface " + tag);
+}
+
+/// Lower-dimensional input: graspkit reports kLowerDimensional with `expected_rank`, Qhull
+/// fails with a flat simplex (QH6154), and graspkit's subspace hull (rank ≥ 2) passes the
+/// checker and matches Qhull's hull of the projected points y = Bᵀ(x − origin).
+template <typename Scalar, int Dim>
+void expect_lower_dimensional(const Eigen::MatrixXd& points_in, int expected_rank,
+                              const std::string& what) {
+  using PointMatrix = Eigen::Matrix<Scalar, Dim, Eigen::Dynamic>;
+  const PointMatrix p = points_in.cast<Scalar>();
+  const Eigen::MatrixXd pd = p.template cast<double>();
+  const auto hull = quickhull<Scalar, Dim>(p);
+  EXPECT_EQ(hull.status(), HullStatus::kLowerDimensional) << what;
+  EXPECT_EQ(hull.affine_rank(), expected_rank) << what;
+  EXPECT_EQ(hull.num_facets(), 0) << what;
+  const QhullHull q = qhull_hull(pd);
+  // In float the rounding lifts the set off its flat by ~1e-8: Qhull (double tolerances) then
+  // builds a sliver hull; graspkit's float tolerance correctly calls it lower-dimensional.
+  if (std::is_same<Scalar, double>::value) {
+    EXPECT_FALSE(q.ok()) << what << ": Qhull built a hull of rank-deficient input";
+    if (!q.ok()) {
+      EXPECT_EQ(q.error_id, 6154) << what << ": " << q.message;
+    }
+  }
+  if (expected_rank < 2 || hull.affine_rank() != expected_rank) return;
+  const auto* sub = hull.subspace_hull();
+  ASSERT_NE(sub, nullptr) << what;
+  const Eigen::MatrixXd basis = hull.affine_basis().template cast<double>();
+  const Eigen::VectorXd origin = hull.affine_origin().template cast<double>();
+  EXPECT_LE((basis.transpose() * basis - Eigen::MatrixXd::Identity(expected_rank, expected_rank))
+                .cwiseAbs()
+                .maxCoeff(),
+            64 * std::numeric_limits<Scalar>::epsilon())
+      << what << ": affine basis not orthonormal";
+  const Eigen::MatrixXd y = basis.transpose() * (pd.colwise() - origin);
+  // the points lie in the affine hull: the residual is below the tolerance
+  const double residual = (pd.colwise() - origin - basis * y).colwise().norm().maxCoeff();
+  EXPECT_LE(residual, 2 * static_cast<double>(hull.tolerance()) + 1e-12) << what;
+  EXPECT_EQ(sub->status(), HullStatus::kOk) << what;
+  EXPECT_TRUE(check_hull_object(y, *sub, checker_options_for(y, *sub))) << what << " (subspace)";
+  EXPECT_EQ(hull.vertices(), sub->vertices()) << what;
+  const QhullHull qy = qhull_hull(y);
+  if (qy.ok()) {
+    HullCompareOptions o;
+    o.exact_structure = false;
+    o.distance_tolerance = 4 * static_cast<double>(hull.tolerance()) + 1e-12;
+    o.epsilon_tolerance = 1e-6;
+    o.volume_tolerance = 1e-6;
+    EXPECT_TRUE(compare_with_qhull(y, *sub, qy, o)) << what << " (subspace vs Qhull)";
+  }
+}
+
+}  // namespace test
+}  // namespace graspkit
