@@ -1,0 +1,99 @@
+// Differential tests of graspkit::quickhull against Qhull on near-degenerate input, in
+// Eigen::Dynamic dimension 2..6: exact duplicates, nearly coplanar clusters (noise below and
+// above the tolerance), rank-deficient sets (Qhull: QH6154, graspkit: kLowerDimensional with the
+// right rank and a valid subspace hull), extreme scales, and float input.
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <string>
+
+#include "graspkit/geometry/quickhull.hpp"
+#include "support/point_sets.hpp"
+#include "support/quickhull_diff.hpp"
+
+namespace graspkit {
+namespace test {
+namespace {
+
+constexpr unsigned kSeed = 31337;
+constexpr int kDyn = Eigen::Dynamic;
+
+TEST(QuickhullVsQhullDegenerate, ExactDuplicates) {
+  std::mt19937 rng{kSeed};
+  for (int d = 2; d <= 6; ++d) {
+    const Eigen::MatrixXd base = ball_points(d, 40, rng);
+    expect_matches_qhull<double, kDyn>(with_duplicates(base, 40, rng),
+                                       "duplicates " + std::to_string(d) + "-D");
+    const Eigen::MatrixXd corners = cube_surface_points(d, 0, rng);
+    expect_matches_qhull<double, kDyn>(
+        with_duplicates(corners, 2 * static_cast<int>(corners.cols()), rng),
+        "duplicated corners " + std::to_string(d) + "-D");
+  }
+}
+
+// Known failure, bug B4 in docs/known_hull_bugs.md: re-enable when fixed.
+TEST(QuickhullVsQhullDegenerate, DISABLED_NearCoplanarClusters) {
+  std::mt19937 rng{kSeed + 1};
+  for (int d = 2; d <= 5; ++d) {
+    for (double noise : {1e-14, 1e-11, 1e-7}) {
+      const std::string what = "near-coplanar " + std::to_string(d) + "-D noise " + sci(noise);
+      Eigen::MatrixXd p(d, 0);
+      const Eigen::MatrixXd corners = cube_surface_points(d, 0, rng);
+      const Eigen::MatrixXd cloud = near_coplanar_points(d, 80, rng, noise);
+      p.resize(d, corners.cols() + cloud.cols());
+      p << corners, cloud;
+      // Structure may differ where the two tolerances disagree; epsilon and containment must not.
+      HullCompareOptions o;
+      o.exact_structure = noise > 1e-9;
+      o.volume_tolerance = 1e-6;
+      o.epsilon_tolerance = 1e-6;
+      expect_matches_qhull<double, kDyn>(p, what, o);
+    }
+  }
+}
+
+TEST(QuickhullVsQhullDegenerate, RankDeficient) {
+  std::mt19937 rng{kSeed + 2};
+  for (int d = 2; d <= 6; ++d) {
+    for (int r = 1; r < d; ++r) {
+      expect_lower_dimensional<double, kDyn>(
+          rank_deficient_points(d, r, 30, rng), r,
+          "rank " + std::to_string(r) + " in " + std::to_string(d) + "-D");
+    }
+  }
+}
+
+TEST(QuickhullVsQhullDegenerate, ExtremeScales) {
+  std::mt19937 rng{kSeed + 3};
+  for (int d : {3, 6}) {
+    const Eigen::MatrixXd b = ball_points(d, 60, rng);
+    const Eigen::MatrixXd c = cube_surface_points(d, 30, rng);
+    for (double s : {1e-6, 1e6}) {
+      const std::string tag = std::to_string(d) + "-D scale " + sci(s);
+      expect_matches_qhull<double, kDyn>(s * b, "ball " + tag);
+      expect_matches_qhull<double, kDyn>(s * c, "cube surface " + tag);
+      expect_lower_dimensional<double, kDyn>(s * rank_deficient_points(d, d - 1, 30, rng), d - 1,
+                                             "rank-deficient " + tag);
+    }
+  }
+}
+
+TEST(QuickhullVsQhullDegenerate, FloatRandomSets) {
+  std::mt19937 rng{kSeed + 4};
+  for (int d = 2; d <= 6; ++d) {
+    for (int n : {d + 1, 50, 200}) {
+      const std::string tag = std::to_string(d) + "-D n=" + std::to_string(n) + " (float)";
+      expect_matches_qhull<float, kDyn>(ball_points(d, n, rng), "ball " + tag,
+                                        float_compare_options());
+      expect_matches_qhull<float, kDyn>(cube_surface_points(d, n, rng), "cube surface " + tag,
+                                        float_compare_options());
+    }
+    expect_lower_dimensional<float, kDyn>(rank_deficient_points(d, d - 1, 40, rng), d - 1,
+                                          "rank-deficient " + std::to_string(d) + "-D (float)");
+  }
+}
+
+}  // namespace
+}  // namespace test
+}  // namespace graspkit
