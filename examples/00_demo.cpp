@@ -3,13 +3,12 @@
 // For a handful of classic grasps it prints the force-closure verdict, Ferrari–Canny ε for the
 // L1 and L∞ wrench spaces, the signed margin of the origin, σmin and isotropy of the grasp
 // matrix, the number of hull facets and the time of one ε evaluation.
+#include <Eigen/Core>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "graspkit/graspkit.hpp"
 

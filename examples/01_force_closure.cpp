@@ -1,9 +1,8 @@
 // 01 — Is an antipodal grasp on a box force closure, and how good is it?
 //
 // Two soft fingers squeeze a 5 cm box across its x faces (the Dex-Net reference case).
-#include <cstdio>
-
 #include <Eigen/Core>
+#include <cstdio>
 
 #include "graspkit/graspkit.hpp"
 
@@ -15,11 +14,12 @@ int main() {
   graspkit::ContactModeld model;  // μ = 0.5, 8 edges
   model.type = graspkit::ContactType::kSoftFinger;
   model.soft_model = graspkit::SoftFingerModel::kDexNet;  // ±π r² μ n torsion columns
-  graspkit::TorqueOptionsd torque;  // r = centre of mass at the origin
+  graspkit::TorqueOptionsd torque;                        // r = centre of mass at the origin
   torque.convention = graspkit::TorqueConvention::kMultiplyByScaling;
   torque.torque_scale = 1000;
 
-  const graspkit::Matrix6X<double> W = graspkit::contact_wrenches(positions, normals, model, torque);
+  const graspkit::Matrix6X<double> W =
+      graspkit::contact_wrenches(positions, normals, model, torque);
   const auto q = graspkit::ferrari_canny(W);
   std::printf("wrenches %d  force closure %s  epsilon %.7f  status %s\n", int(W.cols()),
               q.force_closure ? "yes" : "no", q.epsilon, graspkit::to_string(q.status));
