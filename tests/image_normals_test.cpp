@@ -3,6 +3,8 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -325,6 +327,92 @@ TYPED_TEST(ImageNormals, FastMapIsBitIdenticalToThePerPixelReference) {
   }
 }
 
+// NormalWindow::kBox: the map equals the plain (not coherent) window sum of the per-pixel
+// gradients computed independently in double (brute force, clamped window, missing pixels add
+// nothing), equals the local gradient_normal_at() bit for bit, and equals kCoherent at r = 0.
+TYPED_TEST(ImageNormals, BoxWindowIsTheClampedGradientSum) {
+  using S = TypeParam;
+  namespace gd = graspkit::detail;
+  std::mt19937 rng{kSeed + 11};
+  std::uniform_real_distribution<double> z(0.5, 0.7);
+  std::uniform_int_distribution<int> coin(0, 14);
+  for (const auto& sz : {std::array<int, 2>{41, 29}, std::array<int, 2>{6, 17}}) {
+    const int w = sz[0], h = sz[1];
+    graspkit::ImageX<S> depth(h, w);
+    for (int v = 0; v < h; ++v) {
+      for (int u = 0; u < w; ++u) {
+        const int c = coin(rng);
+        depth(v, u) = c == 0   ? S(0)
+                      : c == 1 ? std::numeric_limits<S>::quiet_NaN()
+                               : static_cast<S>(z(rng));
+      }
+    }
+    const gd::DepthRef<S> ref(depth);
+    for (int r : {1, 2, 3, 5}) {
+      graspkit::NormalOptions<S> o;
+      o.smoothing_radius = r;
+      o.window = graspkit::NormalWindow::kBox;
+      const auto g = graspkit::depth_gradient_normals(depth, o);
+      for (int v = 0; v < h; ++v) {
+        for (int u = 0; u < w; ++u) {
+          double su = 0, sv = 0;
+          for (int qv = std::max(0, v - r); qv <= std::min(h - 1, v + r); ++qv) {
+            for (int qu = std::max(0, u - r); qu <= std::min(w - 1, u + r); ++qu) {
+              S gu = 0, gv = 0;
+              if (!gd::depth_gradient_at(ref, qu, qv, gu, gv)) continue;
+              su += gu;
+              sv += gv;
+            }
+          }
+          const double len = std::hypot(su, sv);
+          const bool expect = depth(v, u) > 0 && g.gradient_u(v, u) * g.gradient_u(v, u) +
+                                                         g.gradient_v(v, u) * g.gradient_v(v, u) >
+                                                     0;
+          if (!expect || len < 1e-6) {  // (|G| ~ rounding: direction undefined, skip)
+            if (!expect) {
+              EXPECT_EQ(g.valid(v, u), 0) << u << "," << v;
+            }
+            continue;
+          }
+          ASSERT_EQ(g.valid(v, u), 1) << w << "x" << h << " r " << r << " " << u << "," << v;
+          EXPECT_NEAR(g.normal_u(v, u), -su / len, 1e-3) << u << "," << v;
+          EXPECT_NEAR(g.normal_v(v, u), -sv / len, 1e-3) << u << "," << v;
+          S lu = 0, lv = 0;
+          ASSERT_TRUE(gd::gradient_normal_at(ref, u, v, r, S(0), lu, lv, o.window));
+          EXPECT_EQ(lu, g.normal_u(v, u));
+          EXPECT_EQ(lv, g.normal_v(v, u));
+        }
+      }
+    }
+    graspkit::NormalOptions<S> box, coherent;
+    box.smoothing_radius = coherent.smoothing_radius = 0;
+    box.window = graspkit::NormalWindow::kBox;
+    const auto a = graspkit::depth_gradient_normals(depth, box);
+    const auto b = graspkit::depth_gradient_normals(depth, coherent);
+    EXPECT_EQ(a.normal_u, b.normal_u);
+    EXPECT_EQ(a.valid, b.valid);
+  }
+}
+
+// Thin object (a 4 px wide bar, narrower than the 7 × 7 window): the coherent window keeps the
+// inward normal at both silhouettes; the box window sums both opposite edges and loses it (the
+// documented trade-off of kBox).
+TEST(ImageNormalsWindow, CoherentKeepsThinObjectNormalsBoxCancels) {
+  graspkit::ImageX<float> depth = graspkit::ImageX<float>::Constant(20, 30, 0.6f);
+  depth.block(0, 13, 20, 4).setConstant(0.55f);  // columns 13..16
+  graspkit::NormalOptions<float> o;
+  const auto coherent = graspkit::depth_gradient_normals(depth, o);
+  o.window = graspkit::NormalWindow::kBox;
+  const auto box = graspkit::depth_gradient_normals(depth, o);
+  // Object pixel at the left silhouette (u = 13): inward = +u.
+  ASSERT_EQ(coherent.valid(10, 13), 1);
+  EXPECT_NEAR(coherent.normal_u(10, 13), 1.0f, 1e-6f);
+  ASSERT_EQ(coherent.valid(10, 16), 1);
+  EXPECT_NEAR(coherent.normal_u(10, 16), -1.0f, 1e-6f);
+  // Box: the centre column's window holds both edges with opposite gradients: G = 0.
+  EXPECT_EQ(box.valid(10, 14) + box.valid(10, 15), 0);
+}
+
 TEST(ImageNormalsBadInput, ThrowsNamingTheValue) {
   graspkit::ImageX<double> empty(0, 0);
   graspkit::ImageX<double> depth = graspkit::ImageX<double>::Constant(4, 5, 0.5);
@@ -338,6 +426,11 @@ TEST(ImageNormalsBadInput, ThrowsNamingTheValue) {
   o.min_gradient = -1;
   expect_invalid([&] { (void)graspkit::depth_gradient_normals(depth, o); },
                  "min_gradient must be finite and >= 0, got -1");
+  o.min_gradient = 0;
+  o.window = static_cast<graspkit::NormalWindow>(7);
+  expect_invalid([&] { (void)graspkit::depth_gradient_normals(depth, o); },
+                 "graspkit::depth_gradient_normals: window must be NormalWindow::kCoherent or "
+                 "kBox, got 7");
   expect_invalid([&] { (void)graspkit::depth_edges(depth, std::nan("")); },
                  "graspkit::depth_edges: relative_jump_threshold must be finite and > 0, got nan");
   graspkit::CameraIntrinsics<double> k{100, 100, 2, 1.5, 5, 4};

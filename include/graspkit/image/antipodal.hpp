@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <type_traits>
 #include <vector>
 
 #include "graspkit/core/error.hpp"
@@ -117,7 +118,8 @@ struct AntipodalOptions {
   Scalar centre_tolerance = Scalar(0.5);
   bool recentre = true;                  ///< refinement moves the centre to the contacts' midpoint
   bool require_centre_on_object = true;  ///< the centre pixel must be an object pixel
-  /// 2-D contact normals: min_gradient and smoothing_radius as in depth_gradient_normals() (the
+  /// 2-D contact normals: min_gradient, smoothing_radius and window as in
+  /// depth_gradient_normals() (the
   /// contact normal equals that map's normal at the contact pixel); relative_jump_threshold is
   /// validated but unused here.
   NormalOptions<Scalar> normals;
@@ -254,10 +256,11 @@ class NormalCache {
 
   /// The normal of pixel (iu, iv) (computed on the first request).
   [[nodiscard]] bool get(const DepthRef<Scalar>& depth, Eigen::Index iu, Eigen::Index iv,
-                         int radius, Scalar min_gradient, Scalar& nu, Scalar& nv) {
+                         int radius, Scalar min_gradient, Scalar& nu, Scalar& nv,
+                         NormalWindow window = NormalWindow::kCoherent) {
     const Eigen::Index index = iv * depth.cols() + iu;
     if (index >= Eigen::Index(0xFFFFFFFF))  // keys are 32-bit: compute directly
-      return gradient_normal_at(depth, iu, iv, radius, min_gradient, nu, nv);
+      return gradient_normal_at(depth, iu, iv, radius, min_gradient, nu, nv, window);
     const std::uint32_t key = static_cast<std::uint32_t>(index) + 1;  // 0 = empty slot
     const std::size_t mask = slots_.size() - 1;
     std::size_t i = slot_of(key, mask);
@@ -268,7 +271,7 @@ class NormalCache {
         return slots_[i].valid != 0;
       }
     }
-    const bool ok = gradient_normal_at(depth, iu, iv, radius, min_gradient, nu, nv);
+    const bool ok = gradient_normal_at(depth, iu, iv, radius, min_gradient, nu, nv, window);
     slots_[i] = Slot{key, static_cast<std::uint8_t>(ok ? 1 : 0), nu, nv};
     if (10 * ++size_ > 7 * slots_.size()) grow();
     return ok;
@@ -315,6 +318,8 @@ struct AntipodalContext {
   const Scalar* data;   ///< depth.data()
   Eigen::Index stride;  ///< depth.outerStride()
   Scalar cols, rows;    ///< image size as Scalar
+  /// Every pixel index iv·stride + iu is < 2^24 (exact in float: the SSE2 march).
+  bool float_index = false;
   /// Optional per-call cache of contact normals (nullptr: computed at every contact).
   NormalCache<Scalar>* normal_cache = nullptr;
 };
@@ -339,51 +344,116 @@ template <typename Scalar>
   return {z < cx.object_below ? SampleClass::kObject : SampleClass::kBackground, iu, iv};
 }
 
+/// Object test of a pixel inside the image: the classify() kObject test without bounds test.
+template <typename Scalar>
+[[nodiscard]] inline bool object_inside(const AntipodalContext<Scalar>& cx, Eigen::Index iu,
+                                        Eigen::Index iv) noexcept {
+  const Scalar z = cx.data[iv * cx.stride + iu];
+  return (z < cx.object_below) & (z > 0);  // NaN, <= 0 and +inf are not object (ob is finite)
+}
+
 enum class JawOutcome { kContact, kStartsOnObject, kClippedOnObject, kNone };
 
 template <typename Scalar>
 struct JawResult {
   JawOutcome outcome = JawOutcome::kNone;
-  Scalar t = 0;  ///< contact distance from the centre (pixels)
-  Eigen::Index iu = 0, iv = 0;
+  /// kContact: after march_jaw() the first object sample's distance from the centre (pixels),
+  /// after bisect_contacts() the contact's.
+  Scalar t = 0;
+  Scalar t_prev = 0;            ///< the previous (non-object) sample (march_jaw())
+  bool inside = false;          ///< the whole path is inside the image (march_jaw())
+  Eigen::Index iu = 0, iv = 0;  ///< the object pixel
 };
 
-/// Jaw with side s = ∓1 starting at c + s L d, moving toward c.
+#if defined(__SSE2__)
+/// The inside-image march of march_jaw() for float, 4 samples per block: the t sequence is the
+/// scalar one (t ← t − step, clamped at 0, serial), the positions the same expressions
+/// (cu + t·su) + ½ rounded by truncation, the pixel index iv·stride + iu evaluated exactly in
+/// float (cx.float_index: every index < 2^24), then 4 loads and one vector object test
+/// (0 < z < z_bg − threshold; NaN fails). The first object sample of the block in t order is the
+/// scalar loop's first object sample, so the contact (bisection) is identical.
+template <typename Contact>
+[[nodiscard]] JawResult<float> march_inside_sse2(const AntipodalContext<float>& cx, float cu,
+                                                 float cv, float su, float sv, float length,
+                                                 Contact&& contact) {
+  const float step = cx.options->step;
+  const __m128 vcu = _mm_set1_ps(cu), vcv = _mm_set1_ps(cv);
+  const __m128 vsu = _mm_set1_ps(su), vsv = _mm_set1_ps(sv), half = _mm_set1_ps(0.5f);
+  const __m128 stride = _mm_set1_ps(static_cast<float>(cx.stride));
+  const __m128 ob = _mm_set1_ps(cx.object_below), zero = _mm_setzero_ps();
+  const float* data = cx.data;
+  float t = length, t_prev = length;
+  // t ← max(t − step, 0) as the scalar loop (once t = 0 it stays 0: lanes after the last sample
+  // repeat it, so the first hit is always a real sample).
+  auto next = [step](float x) { return x - step < 0 ? 0.0f : x - step; };
+  // With an integer step and length < 2^22 every t = length − k·step is exact, so the sequence
+  // is max(length − k·step, 0) (vector, no serial chain); otherwise the serial recurrence.
+  const bool integer_step = step == std::floor(step) && length < 4194304.0f;
+  const __m128 vlength = _mm_set1_ps(length), vstep4 = _mm_set1_ps(4 * step);
+  __m128 vks = _mm_mul_ps(_mm_setr_ps(0, 1, 2, 3), _mm_set1_ps(step));
+  for (;;) {
+    __m128 vt;
+    float t0, t3;
+    if (integer_step) {
+      vt = _mm_max_ps(_mm_sub_ps(vlength, vks), zero);
+      vks = _mm_add_ps(vks, vstep4);
+      t0 = _mm_cvtss_f32(vt);
+      t3 = _mm_cvtss_f32(_mm_shuffle_ps(vt, vt, 0xFF));
+    } else {
+      t0 = t;
+      const float t1 = t0 == 0 ? t0 : next(t0), t2 = t1 == 0 ? t1 : next(t1);
+      t3 = t2 == 0 ? t2 : next(t2);
+      vt = _mm_setr_ps(t0, t1, t2, t3);
+    }
+    const __m128 pu = _mm_add_ps(_mm_add_ps(vcu, _mm_mul_ps(vt, vsu)), half);
+    const __m128 pv = _mm_add_ps(_mm_add_ps(vcv, _mm_mul_ps(vt, vsv)), half);
+    const __m128i iu = _mm_cvttps_epi32(pu), iv = _mm_cvttps_epi32(pv);
+    const __m128 fi =
+        _mm_add_ps(_mm_mul_ps(_mm_cvtepi32_ps(iv), stride), _mm_cvtepi32_ps(iu));  // exact
+    const __m128i idx = _mm_cvttps_epi32(fi);
+    const int i0 = _mm_cvtsi128_si32(idx);
+    const int i1 = _mm_cvtsi128_si32(_mm_shuffle_epi32(idx, 0x55));
+    const int i2 = _mm_cvtsi128_si32(_mm_shuffle_epi32(idx, 0xAA));
+    const int i3 = _mm_cvtsi128_si32(_mm_shuffle_epi32(idx, 0xFF));
+    const __m128 z = _mm_setr_ps(data[i0], data[i1], data[i2], data[i3]);
+    const int hit = _mm_movemask_ps(_mm_and_ps(_mm_cmplt_ps(z, ob), _mm_cmplt_ps(zero, z)));
+    if (hit != 0) {
+      const int k = __builtin_ctz(static_cast<unsigned>(hit));
+      if (k == 0 && t0 == length) {
+        JawResult<float> r;
+        r.outcome = JawOutcome::kStartsOnObject;
+        return r;
+      }
+      alignas(16) float ts[4];
+      alignas(16) std::int32_t us[4], vs[4];
+      _mm_store_ps(ts, vt);
+      _mm_store_si128(reinterpret_cast<__m128i*>(us), iu);
+      _mm_store_si128(reinterpret_cast<__m128i*>(vs), iv);
+      return contact(ts[k], k > 0 ? ts[k - 1] : t_prev, Eigen::Index(us[k]), Eigen::Index(vs[k]),
+                     true);
+    }
+    if (t3 == 0) return JawResult<float>{};
+    t_prev = t3;
+    t = next(t3);
+  }
+}
+#endif
+
+/// Jaw with side s = ∓1 starting at c + s L d, moving toward c: its first object sample
+/// (outcome kContact, located by bisect_contacts()) or why there is none.
 template <typename Scalar>
 [[nodiscard]] JawResult<Scalar> march_jaw(const AntipodalContext<Scalar>& cx, Scalar cu, Scalar cv,
                                           Scalar du, Scalar dv, Scalar side, Scalar length) {
   const Scalar step = cx.options->step;
   JawResult<Scalar> r;
   const Scalar su = side * du, sv = side * dv;
-  // First object sample at t (object pixel (iu, iv)), previous (non-object) sample at t_prev.
-  auto contact = [&](Scalar t, Scalar t_prev, Eigen::Index iu, Eigen::Index iv) {
-    Scalar lo = t, hi = t_prev;  // lo: object, hi: not object
-    for (int b = 0; b < cx.options->bisection_steps; ++b) {
-      const Scalar mid = (lo + hi) / 2;
-      const Sample<Scalar> m = classify(cx, cu + mid * su, cv + mid * sv);
-      if (m.cls == SampleClass::kObject) {
-        lo = mid;
-        iu = m.iu;
-        iv = m.iv;
-      } else {
-        hi = mid;
-      }
-    }
-    // The contact is where the axis enters the object pixel's square [iu ± ½] × [iv ± ½]
-    // (coming from larger t): independent of where the samples fell, so recentring along the
-    // same axis reproduces the same contacts.
-    Scalar t_enter = hi;
-    const Scalar pu = static_cast<Scalar>(iu), pv = static_cast<Scalar>(iv);
-    if (su != 0) {
-      const Scalar ta = (pu - Scalar(0.5) - cu) / su, tb = (pu + Scalar(0.5) - cu) / su;
-      t_enter = std::min(t_enter, std::max(ta, tb));
-    }
-    if (sv != 0) {
-      const Scalar ta = (pv - Scalar(0.5) - cv) / sv, tb = (pv + Scalar(0.5) - cv) / sv;
-      t_enter = std::min(t_enter, std::max(ta, tb));
-    }
+  // First object sample at t (object pixel (iu, iv)), previous (non-object) sample at t_prev;
+  // bisect_contacts() then locates the contact between them.
+  auto contact = [&](Scalar t, Scalar t_prev, Eigen::Index iu, Eigen::Index iv, bool inside) {
     r.outcome = JawOutcome::kContact;
-    r.t = std::clamp(t_enter, lo, hi);
+    r.t = t;
+    r.t_prev = t_prev;
+    r.inside = inside;
     r.iu = iu;
     r.iv = iv;
     return r;
@@ -396,18 +466,21 @@ template <typename Scalar>
   const Scalar eu = cu + length * su, ev = cv + length * sv;
   if (std::min(cu, eu) >= 0 && std::max(cu, eu) <= cx.cols - 1 && std::min(cv, ev) >= 0 &&
       std::max(cv, ev) <= cx.rows - 1) {
-    const Scalar ob = cx.object_below;
+#if defined(__SSE2__)
+    if constexpr (std::is_same_v<Scalar, float>) {
+      if (cx.float_index) return march_inside_sse2(cx, cu, cv, su, sv, length, contact);
+    }
+#endif
     for (Scalar t = length;; t -= step) {
       if (t < 0) t = 0;
       const Eigen::Index iu = static_cast<Eigen::Index>(cu + t * su + Scalar(0.5));
       const Eigen::Index iv = static_cast<Eigen::Index>(cv + t * sv + Scalar(0.5));
-      const Scalar z = cx.data[iv * cx.stride + iu];
-      if (z < ob && z > 0) {  // object (then finite, as ob is); NaN, ≤ 0 and +inf are not
+      if (object_inside(cx, iu, iv)) {
         if (t == length) {
           r.outcome = JawOutcome::kStartsOnObject;
           return r;
         }
-        return contact(t, t_prev, iu, iv);
+        return contact(t, t_prev, iu, iv, true);
       }
       t_prev = t;
       if (t == 0) return r;
@@ -422,13 +495,137 @@ template <typename Scalar>
         r.outcome = t == length ? JawOutcome::kStartsOnObject : JawOutcome::kClippedOnObject;
         return r;
       }
-      return contact(t, t_prev, s.iu, s.iv);
+      return contact(t, t_prev, s.iu, s.iv, false);
     }
     if (s.cls != SampleClass::kOutside) seen_inside = true;
     t_prev = t;
     if (t == 0) break;
   }
   return r;
+}
+
+/// The contact of a jaw (side s, direction (su, sv) = s d) from its bisection bracket: where the
+/// axis enters the object pixel's square [iu ± ½] × [iv ± ½] (coming from larger t), clamped to
+/// [lo, hi]: independent of where the samples fell, so recentring along the same axis reproduces
+/// the same contacts.
+template <typename Scalar>
+void finish_contact(Scalar cu, Scalar cv, Scalar su, Scalar sv, Scalar lo, Scalar hi,
+                    Eigen::Index iu, Eigen::Index iv, JawResult<Scalar>& r) noexcept {
+  Scalar t_enter = hi;
+  const Scalar pu = static_cast<Scalar>(iu), pv = static_cast<Scalar>(iv);
+  if (su != 0) {
+    const Scalar ta = (pu - Scalar(0.5) - cu) / su, tb = (pu + Scalar(0.5) - cu) / su;
+    t_enter = std::min(t_enter, std::max(ta, tb));
+  }
+  if (sv != 0) {
+    const Scalar ta = (pv - Scalar(0.5) - cv) / sv, tb = (pv + Scalar(0.5) - cv) / sv;
+    t_enter = std::min(t_enter, std::max(ta, tb));
+  }
+  r.t = std::clamp(t_enter, lo, hi);
+  r.iu = iu;
+  r.iv = iv;
+}
+
+/// One bisection step on a path inside the image, without branches (the outcomes are
+/// unpredictable): the midpoint, position and object test of classify().
+template <typename Scalar>
+inline void bisect_step_inside(const AntipodalContext<Scalar>& cx, Scalar cu, Scalar cv, Scalar su,
+                               Scalar sv, Scalar& lo, Scalar& hi, Eigen::Index& iu,
+                               Eigen::Index& iv) noexcept {
+  const Scalar mid = (lo + hi) / 2;
+  const Eigen::Index mu = static_cast<Eigen::Index>(cu + mid * su + Scalar(0.5));
+  const Eigen::Index mv = static_cast<Eigen::Index>(cv + mid * sv + Scalar(0.5));
+  const bool object = object_inside(cx, mu, mv);
+  // Selects by index and mask (compilers turn `?:` on these into branches).
+  Scalar bounds[2] = {lo, hi};
+  bounds[object ? 0 : 1] = mid;
+  lo = bounds[0];
+  hi = bounds[1];
+  const Eigen::Index keep = -static_cast<Eigen::Index>(object);
+  iu = (mu & keep) | (iu & ~keep);
+  iv = (mv & keep) | (iv & ~keep);
+}
+
+/// Two bisection steps on a path inside the image at once: the first midpoint and both possible
+/// second ones are classified together (3 independent loads instead of 2 dependent ones), then
+/// the outcomes are selected without branches: exactly two bisect_step_inside().
+template <typename Scalar>
+inline void bisect_two_steps_inside(const AntipodalContext<Scalar>& cx, Scalar cu, Scalar cv,
+                                    Scalar su, Scalar sv, Scalar& lo, Scalar& hi, Eigen::Index& iu,
+                                    Eigen::Index& iv) noexcept {
+  const Scalar m1 = (lo + hi) / 2;
+  const Scalar ma = (m1 + hi) / 2;  // second midpoint when m1 is object (lo = m1)
+  const Scalar mb = (lo + m1) / 2;  // ... when it is not (hi = m1)
+  auto pixel = [&](Scalar m, Eigen::Index& pu, Eigen::Index& pv) {
+    pu = static_cast<Eigen::Index>(cu + m * su + Scalar(0.5));
+    pv = static_cast<Eigen::Index>(cv + m * sv + Scalar(0.5));
+    return object_inside(cx, pu, pv);
+  };
+  Eigen::Index u1, v1, ua, va, ub, vb;
+  const bool o1 = pixel(m1, u1, v1), oa = pixel(ma, ua, va), ob = pixel(mb, ub, vb);
+  const Eigen::Index k1 = -static_cast<Eigen::Index>(o1);
+  // Step 1.
+  Scalar bounds[2] = {lo, hi};
+  bounds[o1 ? 0 : 1] = m1;
+  iu = (u1 & k1) | (iu & ~k1);
+  iv = (v1 & k1) | (iv & ~k1);
+  // Step 2 with the midpoint step 1 selected.
+  const Scalar mids[2] = {mb, ma};
+  const Scalar m2 = mids[o1 ? 1 : 0];
+  const bool o2 = o1 ? oa : ob;
+  const Eigen::Index u2 = (ua & k1) | (ub & ~k1), v2 = (va & k1) | (vb & ~k1);
+  bounds[o2 ? 0 : 1] = m2;
+  lo = bounds[0];
+  hi = bounds[1];
+  const Eigen::Index k2 = -static_cast<Eigen::Index>(o2);
+  iu = (u2 & k2) | (iu & ~k2);
+  iv = (v2 & k2) | (iv & ~k2);
+}
+
+/// Bisection of both jaws' crossings (each between its first object sample, lo, and the previous
+/// sample, hi; bisection_steps halvings), then finish_contact(). When both paths are inside the
+/// image the two independent chains run interleaved (their load latencies overlap).
+template <typename Scalar>
+void bisect_contacts(const AntipodalContext<Scalar>& cx, Scalar cu, Scalar cv, Scalar du, Scalar dv,
+                     JawResult<Scalar>& j0, JawResult<Scalar>& j1) noexcept {
+  const int steps = cx.options->bisection_steps;
+  Scalar lo0 = j0.t, hi0 = j0.t_prev, lo1 = j1.t, hi1 = j1.t_prev;
+  Eigen::Index iu0 = j0.iu, iv0 = j0.iv, iu1 = j1.iu, iv1 = j1.iv;
+  const Scalar su0 = -du, sv0 = -dv;  // jaw 0: side −1
+  if (j0.inside && j1.inside) {
+    int b = 0;
+    for (; b + 2 <= steps; b += 2) {
+      bisect_two_steps_inside(cx, cu, cv, su0, sv0, lo0, hi0, iu0, iv0);
+      bisect_two_steps_inside(cx, cu, cv, du, dv, lo1, hi1, iu1, iv1);
+    }
+    if (b < steps) {
+      bisect_step_inside(cx, cu, cv, su0, sv0, lo0, hi0, iu0, iv0);
+      bisect_step_inside(cx, cu, cv, du, dv, lo1, hi1, iu1, iv1);
+    }
+  } else {
+    auto bisect = [&](Scalar su, Scalar sv, bool inside, Scalar& lo, Scalar& hi, Eigen::Index& iu,
+                      Eigen::Index& iv) {
+      for (int b = 0; b < steps; ++b) {
+        if (inside) {
+          bisect_step_inside(cx, cu, cv, su, sv, lo, hi, iu, iv);
+          continue;
+        }
+        const Scalar mid = (lo + hi) / 2;
+        const Sample<Scalar> m = classify(cx, cu + mid * su, cv + mid * sv);
+        if (m.cls == SampleClass::kObject) {
+          lo = mid;
+          iu = m.iu;
+          iv = m.iv;
+        } else {
+          hi = mid;
+        }
+      }
+    };
+    bisect(su0, sv0, j0.inside, lo0, hi0, iu0, iv0);
+    bisect(du, dv, j1.inside, lo1, hi1, iu1, iv1);
+  }
+  finish_contact(cu, cv, su0, sv0, lo0, hi0, iu0, iv0, j0);
+  finish_contact(cu, cv, du, dv, lo1, hi1, iu1, iv1, j1);
 }
 
 /// Evaluates the grasp at (cu, cv, theta) without refinement (inputs validated by the caller).
@@ -469,9 +666,13 @@ template <typename Scalar>
     g.status = GraspStatus::kCentreOffObject;
     return g;
   }
-  const JawResult<Scalar> j0 = march_jaw(cx, cu, cv, du, dv, Scalar(-1), length);
-  const JawResult<Scalar> j1 = march_jaw(cx, cu, cv, du, dv, Scalar(1), length);
-  if (j0.outcome == JawOutcome::kStartsOnObject || j1.outcome == JawOutcome::kStartsOnObject) {
+  JawResult<Scalar> j0 = march_jaw(cx, cu, cv, du, dv, Scalar(-1), length);
+  if (j0.outcome == JawOutcome::kStartsOnObject) {  // kTooWide whatever jaw 1 meets
+    g.status = GraspStatus::kTooWide;
+    return g;
+  }
+  JawResult<Scalar> j1 = march_jaw(cx, cu, cv, du, dv, Scalar(1), length);
+  if (j1.outcome == JawOutcome::kStartsOnObject) {
     g.status = GraspStatus::kTooWide;
     return g;
   }
@@ -479,6 +680,7 @@ template <typename Scalar>
     g.status = GraspStatus::kNoContact;
     return g;
   }
+  bisect_contacts(cx, cu, cv, du, dv, j0, j1);  // only when both jaws meet the object
   g.contacts_found = true;
   const JawResult<Scalar>* jaws[2] = {&j0, &j1};
   const Scalar sides[2] = {Scalar(-1), Scalar(1)};
@@ -492,8 +694,9 @@ template <typename Scalar>
     Scalar nu = 0, nv = 0;
     const int nr = cx.options->normals.smoothing_radius;
     const Scalar ng = cx.options->normals.min_gradient;
-    if (cx.normal_cache ? cx.normal_cache->get(depth, j.iu, j.iv, nr, ng, nu, nv)
-                        : gradient_normal_at(depth, j.iu, j.iv, nr, ng, nu, nv)) {
+    const NormalWindow nw = cx.options->normals.window;
+    if (cx.normal_cache ? cx.normal_cache->get(depth, j.iu, j.iv, nr, ng, nu, nv, nw)
+                        : gradient_normal_at(depth, j.iu, j.iv, nr, ng, nu, nv, nw)) {
       g.normals_px[i] = typename AntipodalGrasp<Scalar>::Vector2(nu, nv);
       Eigen::Matrix<Scalar, 2, 1> nm(nu * k.fx, nv * k.fy);
       nm.normalize();
@@ -598,6 +801,7 @@ template <typename Scalar>
   cx.stride = depth.outerStride();
   cx.cols = static_cast<Scalar>(depth.cols());
   cx.rows = static_cast<Scalar>(depth.rows());
+  cx.float_index = depth.rows() * depth.outerStride() <= (Eigen::Index(1) << 24);
   return cx;
 }
 

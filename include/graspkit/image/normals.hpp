@@ -8,6 +8,9 @@
 #include <limits>
 #include <type_traits>
 #include <vector>
+#if defined(__SSE2__) && (defined(__x86_64__) || defined(__i386__))
+#include <immintrin.h>
+#endif
 
 #include "graspkit/core/error.hpp"
 #include "graspkit/core/types.hpp"
@@ -47,6 +50,17 @@
 
 namespace graspkit {
 
+/// How the (2r + 1)² window combines the gradients into the 2-D normal's G.
+enum class NormalWindow {
+  /// G = Σ g(q) over the valid q with g(q) · g(p) > 0 (default): the opposite silhouette of an
+  /// object thinner than the window does not cancel the normal. O(r²) per pixel.
+  kCoherent,
+  /// G = Σ g(q) over the whole window (missing pixels add 0): a box filter of the gradients, the
+  /// work of OpenCV's Sobel + boxFilter; separable, O(r) per pixel. Opposite silhouettes closer
+  /// than 2r + 1 px cancel (thin objects lose their normal).
+  kBox,
+};
+
 /// Options of the normal and edge computations.
 template <typename Scalar = double>
 struct NormalOptions {
@@ -61,6 +75,8 @@ struct NormalOptions {
   /// silhouette pixels): mean / max error 8.3° / 25° at r = 0, 2.5° / 8.5° at r = 2, 1.9° / 5.6°
   /// at r = 3 (default), 1.4° / 5.2° at r = 4.
   int smoothing_radius = 3;
+  /// Window combination (NormalWindow); smoothing_radius = 0 gives g(p) for both.
+  NormalWindow window = NormalWindow::kCoherent;
 };
 
 /// 2-D depth-gradient normals of an H × W depth image (see the file comment).
@@ -109,6 +125,8 @@ void check_normal_options(const NormalOptions<Scalar>& o, const char* fn) {
   require(std::isfinite(g) && g >= 0, fn, "min_gradient must be finite and >= 0, got ", g);
   require(o.smoothing_radius >= 0 && o.smoothing_radius <= 8, fn,
           "smoothing_radius must be in 0..8, got ", o.smoothing_radius);
+  require(o.window == NormalWindow::kCoherent || o.window == NormalWindow::kBox, fn,
+          "window must be NormalWindow::kCoherent or kBox, got ", static_cast<int>(o.window));
 }
 
 /// Missing-aware difference along one line through the values at −1, 0, +1 (0 is the centre):
@@ -229,20 +247,147 @@ template <typename Scalar, typename Grad>
   return finish_normal(su, sv, nu, nv);
 }
 
+/// Box window sum G = Σ_{qu} (Σ_{qv} g(q)) over the (2r+1)² window clamped to the image (missing
+/// q add nothing), each column summed over increasing rows, then the columns in increasing order:
+/// the order of the map's separable box pass (bit-identical). `grad` as in window_normal().
+template <typename Scalar, typename Grad>
+[[nodiscard]] inline bool box_window_normal(Eigen::Index u, Eigen::Index v, Eigen::Index w,
+                                            Eigen::Index h, int radius, Scalar min_gradient,
+                                            Grad&& grad, Scalar& nu, Scalar& nv) noexcept {
+  Scalar pu = 0, pv = 0;
+  if (!grad(u, v, pu, pv)) return false;
+  if (!(norm2(pu, pv) > min_gradient)) return false;
+  Scalar su = 0, sv = 0;
+  for (Eigen::Index qu = std::max<Eigen::Index>(0, u - radius);
+       qu <= std::min<Eigen::Index>(w - 1, u + radius); ++qu) {
+    Scalar cu = 0, cv = 0;
+    for (Eigen::Index qv = std::max<Eigen::Index>(0, v - radius);
+         qv <= std::min<Eigen::Index>(h - 1, v + radius); ++qv) {
+      Scalar gu = 0, gv = 0;
+      if (!grad(qu, qv, gu, gv)) continue;
+      cu += gu;
+      cv += gv;
+    }
+    su += cu;
+    sv += cv;
+  }
+  return finish_normal(su, sv, nu, nv);
+}
+
 /// Largest smoothing radius (NormalOptions::smoothing_radius).
 inline constexpr int kMaxSmoothingRadius = 8;
+
+#if defined(__SSE2__)
+/// gradient_normal_at()'s all-valid-patch fast path for float and 2 ≤ r ≤ kMaxSmoothingRadius
+/// with SSE2: the differences, gradients, coherence masks and masked values of each window row
+/// in 4-lane chunks (the last chunk overlapping), the same expressions as the scalar path; the
+/// sums then add the masked values in the scalar order (bit-identical). `p` points at the patch's
+/// top-left depth (u − r − 1, v − r − 1), `os` is the row stride.
+/// @return −1 when the patch has a missing depth (the caller falls back), else whether the normal
+///         is defined.
+inline int gradient_normal_patch_sse2(const float* p, Eigen::Index os, int radius,
+                                      float min_gradient, float& nu, float& nv) noexcept {
+  const int np = 2 * radius + 3, nw = 2 * radius + 1;
+  const __m128 zero = _mm_setzero_ps(), zmax = _mm_set1_ps(std::numeric_limits<float>::max());
+  // Chunk starts 0, 4, ... and nw − 4 (overlap) cover the columns 0..nw−1; likewise for np.
+  int starts[8], nchunks = 0;
+  for (int c = 0; c + 4 < nw; c += 4) starts[nchunks++] = c;
+  starts[nchunks++] = nw - 4;
+  int all = 0xF;
+  for (int i = 0; i < np; ++i) {
+    const float* row = p + i * os;
+    for (int c = 0; c + 4 < np; c += 4) {
+      const __m128 z = _mm_loadu_ps(row + c);
+      all &= _mm_movemask_ps(_mm_and_ps(_mm_cmplt_ps(zero, z), _mm_cmple_ps(z, zmax)));
+    }
+    const __m128 z = _mm_loadu_ps(row + np - 4);
+    all &= _mm_movemask_ps(_mm_and_ps(_mm_cmplt_ps(zero, z), _mm_cmple_ps(z, zmax)));
+  }
+  if (all != 0xF) return -1;
+  const __m128 two = _mm_set1_ps(2.0f), eighth = _mm_set1_ps(0.125f);
+  // gu(a, b) = ((dx[a][b] + 2 dx[a+1][b]) + dx[a+2][b]) / 8, dx[i][j] = z[i][j+2] − z[i][j];
+  // gv(a, b) = ((dy[a][b] + 2 dy[a][b+1]) + dy[a][b+2]) / 8, dy[i][j] = z[i+2][j] − z[i][j]
+  // (x / 8 = x · 0.125 exactly).
+  auto gradients = [&](int a, int c, __m128& gu, __m128& gv) {
+    const float* r0 = p + a * os + c;
+    const float* r1 = r0 + os;
+    const float* r2 = r1 + os;
+    const __m128 dx0 = _mm_sub_ps(_mm_loadu_ps(r0 + 2), _mm_loadu_ps(r0));
+    const __m128 dx1 = _mm_sub_ps(_mm_loadu_ps(r1 + 2), _mm_loadu_ps(r1));
+    const __m128 dx2 = _mm_sub_ps(_mm_loadu_ps(r2 + 2), _mm_loadu_ps(r2));
+    gu = _mm_mul_ps(_mm_add_ps(_mm_add_ps(dx0, _mm_mul_ps(two, dx1)), dx2), eighth);
+    const __m128 dy0 = _mm_sub_ps(_mm_loadu_ps(r2), _mm_loadu_ps(r0));
+    const __m128 dy1 = _mm_sub_ps(_mm_loadu_ps(r2 + 1), _mm_loadu_ps(r0 + 1));
+    const __m128 dy2 = _mm_sub_ps(_mm_loadu_ps(r2 + 2), _mm_loadu_ps(r0 + 2));
+    gv = _mm_mul_ps(_mm_add_ps(_mm_add_ps(dy0, _mm_mul_ps(two, dy1)), dy2), eighth);
+  };
+  // The centre's gradient: window row r, column r.
+  float pu = 0, pv = 0;
+  {
+    __m128 gu, gv;
+    const int c = radius - 3 >= 0 ? radius - 3 : 0;  // a chunk containing column r
+    gradients(radius, c, gu, gv);
+    alignas(16) float tu[4], tv[4];
+    _mm_store_ps(tu, gu);
+    _mm_store_ps(tv, gv);
+    pu = tu[radius - c];
+    pv = tv[radius - c];
+  }
+  if (!(norm2(pu, pv) > min_gradient)) return 0;
+  const bool coherent = pu != 0 || pv != 0;
+  const __m128 vpu = _mm_set1_ps(pu), vpv = _mm_set1_ps(pv);
+  const __m128 all_keep = coherent ? zero : _mm_castsi128_ps(_mm_set1_epi32(-1));
+  float su = 0, sv = 0;
+  alignas(16) float mu[kMaxSmoothingRadius * 2 + 4], mv[kMaxSmoothingRadius * 2 + 4];
+  for (int a = 0; a < nw; ++a) {
+    for (int k = 0; k < nchunks; ++k) {
+      __m128 gu, gv;
+      gradients(a, starts[k], gu, gv);
+      const __m128 dot = _mm_add_ps(_mm_mul_ps(gu, vpu), _mm_mul_ps(gv, vpv));
+      const __m128 keep = _mm_or_ps(_mm_cmplt_ps(zero, dot), all_keep);
+      _mm_storeu_ps(mu + starts[k], _mm_and_ps(keep, gu));
+      _mm_storeu_ps(mv + starts[k], _mm_and_ps(keep, gv));
+    }
+    for (int b = 0; b < nw; ++b) {  // the scalar order (masked terms add +0: no change)
+      su += mu[b];
+      sv += mv[b];
+    }
+  }
+  return finish_normal(su, sv, nu, nv) ? 1 : 0;
+}
+#endif
 
 /// 2-D inward normal at (u, v) computed locally (bit-identical to the map's); false when
 /// undefined. Fast path: when the (2r+3)² depth patch is inside the image and fully valid, the
 /// window's gradients are computed from the patch with the Sobel fast-path expression.
 template <typename Scalar>
 [[nodiscard]] bool gradient_normal_at(const DepthRef<Scalar>& depth, Eigen::Index u, Eigen::Index v,
-                                      int radius, Scalar min_gradient, Scalar& nu,
-                                      Scalar& nv) noexcept {
+                                      int radius, Scalar min_gradient, Scalar& nu, Scalar& nv,
+                                      NormalWindow window = NormalWindow::kCoherent) noexcept {
   const Eigen::Index w = depth.cols(), h = depth.rows();
   const Eigen::Index r = radius;
+  if (window == NormalWindow::kBox && radius > 0) {
+    auto grad = [&](Eigen::Index qu, Eigen::Index qv, Scalar& gu, Scalar& gv) {
+      return depth_gradient_fast(depth, qu, qv, gu, gv);
+    };
+    return box_window_normal(u, v, w, h, radius, min_gradient, grad, nu, nv);
+  }
   if (radius <= kMaxSmoothingRadius && u - r - 1 >= 0 && u + r + 1 < w && v - r - 1 >= 0 &&
       v + r + 1 < h) {
+#if defined(__SSE2__)
+    if constexpr (std::is_same_v<Scalar, float>) {
+      if (radius >= 2) {
+        const int res = gradient_normal_patch_sse2(
+            depth.data() + (v - r - 1) * depth.outerStride() + (u - r - 1), depth.outerStride(),
+            radius, min_gradient, nu, nv);
+        if (res >= 0) return res == 1;
+        auto grad = [&](Eigen::Index qu, Eigen::Index qv, Scalar& gu, Scalar& gv) {
+          return depth_gradient_fast(depth, qu, qv, gu, gv);
+        };
+        return window_normal(u, v, w, h, radius, min_gradient, grad, nu, nv);
+      }
+    }
+#endif
     constexpr int kP = 2 * kMaxSmoothingRadius + 3;
     const int np = 2 * radius + 3;
     const int nw = 2 * radius + 1;
@@ -381,6 +526,72 @@ inline void window_sums_strip(const Scalar* gu_data, const Scalar* gv_data, Eige
   ei::pstoreu(sv_out + u + kP, sv1);
 }
 
+/// Sobel fast-path gradients of the columns [1, w − 1) of one row from its rows above (r0),
+/// at (r1) and below (r2): the expression of depth_gradient_fast() per element (the compiler
+/// vectorises the loop; IEEE operations element by element, so any vector width gives the same
+/// values).
+template <typename Scalar>
+inline void sobel_row(const Scalar* r0, const Scalar* r1, const Scalar* r2, Eigen::Index w,
+                      Scalar* gur, Scalar* gvr) noexcept {
+  for (Eigen::Index u = 1; u + 1 < w; ++u) {
+    gur[u] =
+        ((r0[u + 1] - r0[u - 1]) + Scalar(2) * (r1[u + 1] - r1[u - 1]) + (r2[u + 1] - r2[u - 1])) /
+        Scalar(8);
+    gvr[u] = ((r2[u - 1] - r0[u - 1]) + Scalar(2) * (r2[u] - r0[u]) + (r2[u + 1] - r0[u + 1])) /
+             Scalar(8);
+  }
+}
+
+// Runtime dispatch to AVX2 for the float row kernels when the build targets plain x86-64 (SSE2)
+// and the CPU has AVX2 (as OpenCV dispatches its filters). target("avx2") does not enable FMA,
+// so no multiply-add is contracted: the AVX2 kernels give bit-identical results.
+#if defined(__SSE2__) && !defined(__AVX2__) && (defined(__GNUC__) || defined(__clang__)) && \
+    (defined(__x86_64__) || defined(__i386__))
+#define GRASPKIT_NORMALS_AVX2_DISPATCH 1
+
+/// True when the CPU supports AVX2 (libgcc's CPU model, read per call: no state of ours).
+[[nodiscard]] inline bool cpu_has_avx2() noexcept { return __builtin_cpu_supports("avx2"); }
+
+__attribute__((target("avx2"))) inline void sobel_row_avx2(const float* r0, const float* r1,
+                                                           const float* r2, Eigen::Index w,
+                                                           float* gur, float* gvr) noexcept {
+  for (Eigen::Index u = 1; u + 1 < w; ++u) {
+    gur[u] =
+        ((r0[u + 1] - r0[u - 1]) + 2.0f * (r1[u + 1] - r1[u - 1]) + (r2[u + 1] - r2[u - 1])) / 8.0f;
+    gvr[u] = ((r2[u - 1] - r0[u - 1]) + 2.0f * (r2[u] - r0[u]) + (r2[u + 1] - r0[u + 1])) / 8.0f;
+  }
+}
+
+/// finish_row()'s float SSE2 loop with 8 lanes; returns the first column it did not process.
+__attribute__((target("avx2"))) inline Eigen::Index finish_row_avx2(
+    const float* drow, const float* pu_row, const float* pv_row, const float* su, const float* sv,
+    Eigen::Index u, Eigen::Index u_end, float min_gradient, bool same, float* nu_row, float* nv_row,
+    std::uint8_t* valid_row) noexcept {
+  const __m256 zero = _mm256_setzero_ps(), maxv = _mm256_set1_ps(std::numeric_limits<float>::max());
+  const __m256 ming = _mm256_set1_ps(min_gradient), sign = _mm256_set1_ps(-0.0f);
+  for (; u + 8 <= u_end; u += 8) {
+    const __m256 z = _mm256_loadu_ps(drow + u);
+    const __m256 ok =
+        _mm256_and_ps(_mm256_cmp_ps(zero, z, _CMP_LT_OQ), _mm256_cmp_ps(z, maxv, _CMP_LE_OQ));
+    const __m256 pu = _mm256_loadu_ps(pu_row + u), pv = _mm256_loadu_ps(pv_row + u);
+    const __m256 pn = _mm256_sqrt_ps(_mm256_add_ps(_mm256_mul_ps(pu, pu), _mm256_mul_ps(pv, pv)));
+    const __m256 a = _mm256_loadu_ps(su + u), b = _mm256_loadu_ps(sv + u);
+    const __m256 g =
+        same ? pn : _mm256_sqrt_ps(_mm256_add_ps(_mm256_mul_ps(a, a), _mm256_mul_ps(b, b)));
+    const __m256 keep = _mm256_and_ps(_mm256_and_ps(ok, _mm256_cmp_ps(ming, pn, _CMP_LT_OQ)),
+                                      _mm256_cmp_ps(zero, g, _CMP_LT_OQ));
+    _mm256_storeu_ps(nu_row + u, _mm256_and_ps(keep, _mm256_div_ps(_mm256_xor_ps(a, sign), g)));
+    _mm256_storeu_ps(nv_row + u, _mm256_and_ps(keep, _mm256_div_ps(_mm256_xor_ps(b, sign), g)));
+    // keep lanes (0 / −1) → bytes 0 / 1.
+    const __m256i k = _mm256_castps_si256(keep);
+    const __m128i k16 = _mm_packs_epi32(_mm256_castsi256_si128(k), _mm256_extracti128_si256(k, 1));
+    const __m128i k8 = _mm_and_si128(_mm_packs_epi16(k16, k16), _mm_set1_epi8(1));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(valid_row + u), k8);
+  }
+  return u;
+}
+#endif
+
 /// Final step of the map for the pixels [u_begin, u_end) of one row, from the window sums: the
 /// scalar expressions of window_pixel() / finish_normal(); vectorised with SSE2 (whose sqrt and
 /// division are correctly rounded like the scalar ones: bit-identical), scalar otherwise.
@@ -391,7 +602,13 @@ inline void finish_row(const Scalar* drow, const Scalar* pu_row, const Scalar* p
                        std::uint8_t* valid_row) noexcept {
   Eigen::Index u = u_begin;
 #if defined(__SSE2__)
+  const bool same = su == pu_row && sv == pv_row;  // r = 0: |G| = |g(p)|, computed once
   if constexpr (std::is_same_v<Scalar, float>) {
+#if defined(GRASPKIT_NORMALS_AVX2_DISPATCH)
+    if (cpu_has_avx2())
+      u = finish_row_avx2(drow, pu_row, pv_row, su, sv, u, u_end, min_gradient, same, nu_row,
+                          nv_row, valid_row);
+#endif
     const __m128 zero = _mm_setzero_ps(), maxv = _mm_set1_ps(std::numeric_limits<float>::max());
     const __m128 ming = _mm_set1_ps(min_gradient), sign = _mm_set1_ps(-0.0f);
     for (; u + 4 <= u_end; u += 4) {
@@ -400,12 +617,13 @@ inline void finish_row(const Scalar* drow, const Scalar* pu_row, const Scalar* p
       const __m128 pu = _mm_loadu_ps(pu_row + u), pv = _mm_loadu_ps(pv_row + u);
       const __m128 pn = _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(pu, pu), _mm_mul_ps(pv, pv)));
       const __m128 a = _mm_loadu_ps(su + u), b = _mm_loadu_ps(sv + u);
-      const __m128 g = _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(a, a), _mm_mul_ps(b, b)));
+      const __m128 g = same ? pn : _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(a, a), _mm_mul_ps(b, b)));
       const __m128 keep = _mm_and_ps(_mm_and_ps(ok, _mm_cmplt_ps(ming, pn)), _mm_cmplt_ps(zero, g));
       _mm_storeu_ps(nu_row + u, _mm_and_ps(keep, _mm_div_ps(_mm_xor_ps(a, sign), g)));
       _mm_storeu_ps(nv_row + u, _mm_and_ps(keep, _mm_div_ps(_mm_xor_ps(b, sign), g)));
-      const int bits = _mm_movemask_ps(keep);
-      for (int i = 0; i < 4; ++i) valid_row[u + i] = static_cast<std::uint8_t>((bits >> i) & 1);
+      const __m128i k16 = _mm_packs_epi32(_mm_castps_si128(keep), _mm_castps_si128(keep));
+      const int k8 = _mm_cvtsi128_si32(_mm_and_si128(_mm_packs_epi16(k16, k16), _mm_set1_epi8(1)));
+      std::memcpy(valid_row + u, &k8, 4);  // keep lanes (0 / −1) → bytes 0 / 1
     }
   } else if constexpr (std::is_same_v<Scalar, double>) {
     const __m128d zero = _mm_setzero_pd(), maxv = _mm_set1_pd(std::numeric_limits<double>::max());
@@ -416,7 +634,7 @@ inline void finish_row(const Scalar* drow, const Scalar* pu_row, const Scalar* p
       const __m128d pu = _mm_loadu_pd(pu_row + u), pv = _mm_loadu_pd(pv_row + u);
       const __m128d pn = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(pu, pu), _mm_mul_pd(pv, pv)));
       const __m128d a = _mm_loadu_pd(su + u), b = _mm_loadu_pd(sv + u);
-      const __m128d g = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(a, a), _mm_mul_pd(b, b)));
+      const __m128d g = same ? pn : _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(a, a), _mm_mul_pd(b, b)));
       const __m128d keep =
           _mm_and_pd(_mm_and_pd(ok, _mm_cmplt_pd(ming, pn)), _mm_cmplt_pd(zero, g));
       _mm_storeu_pd(nu_row + u, _mm_and_pd(keep, _mm_div_pd(_mm_xor_pd(a, sign), g)));
@@ -462,10 +680,17 @@ void gradient_normals_into(const DepthRef<Scalar>& depth, const NormalOptions<Sc
   Scalar* gu_data = out.gradient_u.data();
   Scalar* gv_data = out.gradient_v.data();
   std::uint8_t* ok_data = out.valid.data();  // scratch: depth validity until pass 2
+  std::vector<std::uint8_t> row_all(static_cast<std::size_t>(h));  // 1: the whole row is valid
   for (Eigen::Index v = 0; v < h; ++v) {
     const Scalar* drow = depth.data() + v * ds;
     std::uint8_t* ok = ok_data + v * w;
-    for (Eigen::Index u = 0; u < w; ++u) ok[u] = depth_ok(drow[u]) ? 1 : 0;
+    const Scalar zmax = std::numeric_limits<Scalar>::max();
+    std::uint8_t all = 1;
+    for (Eigen::Index u = 0; u < w; ++u) {  // depth_ok() in a form the compiler vectorises
+      ok[u] = static_cast<std::uint8_t>((drow[u] > 0) & (drow[u] <= zmax));
+      all &= ok[u];
+    }
+    row_all[static_cast<std::size_t>(v)] = all;
   }
   auto general = [&](Eigen::Index u, Eigen::Index v) {
     Scalar gu = 0, gv = 0;
@@ -474,7 +699,19 @@ void gradient_normals_into(const DepthRef<Scalar>& depth, const NormalOptions<Sc
     gv_data[v * w + u] = gv;
   };
   std::vector<std::uint8_t> all_ok(static_cast<std::size_t>(w) + 8, 0);
+  const Eigen::Index r = options.smoothing_radius;
+  const Scalar ming = options.min_gradient;
+  // r = 0: the window is the pixel itself, G = g(p) when g(p) · g(p) > 0, else G = 0 (then
+  // |G| = |g(p)| = 0 too), so row v − 1 is finished right after row v's gradients (its gradients
+  // are final and still in cache; the validity scratch of row v − 1 is no longer needed).
+  auto finish_r0 = [&](Eigen::Index row) {
+    const Scalar* gu_row = gu_data + row * w;
+    const Scalar* gv_row = gv_data + row * w;
+    finish_row(depth.data() + row * ds, gu_row, gv_row, gu_row, gv_row, 0, w, ming,
+               out.normal_u.data() + row * w, out.normal_v.data() + row * w, ok_data + row * w);
+  };
   for (Eigen::Index v = 0; v < h; ++v) {
+    if (r == 0 && v >= 2) finish_r0(v - 2);
     if (v == 0 || v + 1 == h || w < 3) {
       for (Eigen::Index u = 0; u < w; ++u) general(u, v);
       continue;
@@ -484,15 +721,23 @@ void gradient_normals_into(const DepthRef<Scalar>& depth, const NormalOptions<Sc
     const Scalar* r2 = r1 + ds;
     Scalar* gur = gu_data + v * w;
     Scalar* gvr = gv_data + v * w;
-    for (Eigen::Index u = 1; u + 1 < w; ++u) {
-      gur[u] = ((r0[u + 1] - r0[u - 1]) + Scalar(2) * (r1[u + 1] - r1[u - 1]) +
-                (r2[u + 1] - r2[u - 1])) /
-               Scalar(8);
-      gvr[u] = ((r2[u - 1] - r0[u - 1]) + Scalar(2) * (r2[u] - r0[u]) + (r2[u + 1] - r0[u + 1])) /
-               Scalar(8);
+#if defined(GRASPKIT_NORMALS_AVX2_DISPATCH)
+    if constexpr (std::is_same_v<Scalar, float>) {
+      if (cpu_has_avx2()) {
+        sobel_row_avx2(r0, r1, r2, w, gur, gvr);
+      } else {
+        sobel_row(r0, r1, r2, w, gur, gvr);
+      }
+    } else {
+      sobel_row(r0, r1, r2, w, gur, gvr);
     }
+#else
+    sobel_row(r0, r1, r2, w, gur, gvr);
+#endif
     general(0, v);
     general(w - 1, v);
+    const std::size_t vi = static_cast<std::size_t>(v);
+    if (row_all[vi - 1] & row_all[vi] & row_all[vi + 1]) continue;  // no missing neighbour
     const std::uint8_t* k0 = ok_data + (v - 1) * w;
     const std::uint8_t* k1 = k0 + w;
     const std::uint8_t* k2 = k1 + w;
@@ -514,9 +759,59 @@ void gradient_normals_into(const DepthRef<Scalar>& depth, const NormalOptions<Sc
       ++u;
     }
   }
+  if (r == 0) {
+    for (Eigen::Index v = std::max<Eigen::Index>(0, h - 2); v < h; ++v) finish_r0(v);
+    return;
+  }
+  if (options.window == NormalWindow::kBox) {
+    // Separable box sums: column sums over the clamped rows v − r .. v + r (increasing rows),
+    // then the clamped columns u − r .. u + r in increasing order: box_window_normal()'s order.
+    // Both loops run over contiguous rows (the compiler vectorises them); O(r) per pixel.
+    std::vector<Scalar> cu(static_cast<std::size_t>(w)), cv(static_cast<std::size_t>(w));
+    std::vector<Scalar> bu(static_cast<std::size_t>(w)), bv(static_cast<std::size_t>(w));
+    for (Eigen::Index v = 0; v < h; ++v) {
+      std::fill(cu.begin(), cu.end(), Scalar(0));
+      std::fill(cv.begin(), cv.end(), Scalar(0));
+      Scalar* cup = cu.data();
+      Scalar* cvp = cv.data();
+      for (Eigen::Index qv = std::max<Eigen::Index>(0, v - r);
+           qv <= std::min<Eigen::Index>(h - 1, v + r); ++qv) {
+        const Scalar* a = gu_data + qv * w;
+        const Scalar* b = gv_data + qv * w;
+        for (Eigen::Index u = 0; u < w; ++u) {
+          cup[u] += a[u];
+          cvp[u] += b[u];
+        }
+      }
+      Scalar* bup = bu.data();
+      Scalar* bvp = bv.data();
+      const Eigen::Index ib = std::min(r, w), ie = std::max(ib, w - r);  // interior [ib, ie)
+      std::fill(bu.begin() + ib, bu.begin() + ie, Scalar(0));
+      std::fill(bv.begin() + ib, bv.begin() + ie, Scalar(0));
+      for (Eigen::Index k = -r; k <= r; ++k) {
+        for (Eigen::Index u = ib; u < ie; ++u) {
+          bup[u] += cup[u + k];
+          bvp[u] += cvp[u + k];
+        }
+      }
+      auto clamped = [&](Eigen::Index u) {
+        Scalar x = 0, y = 0;
+        for (Eigen::Index qu = std::max<Eigen::Index>(0, u - r);
+             qu <= std::min<Eigen::Index>(w - 1, u + r); ++qu) {
+          x += cup[qu];
+          y += cvp[qu];
+        }
+        bup[u] = x;
+        bvp[u] = y;
+      };
+      for (Eigen::Index u = 0; u < ib; ++u) clamped(u);
+      for (Eigen::Index u = ie; u < w; ++u) clamped(u);
+      finish_row(depth.data() + v * ds, gu_data + v * w, gv_data + v * w, bup, bvp, 0, w, ming,
+                 out.normal_u.data() + v * w, out.normal_v.data() + v * w, ok_data + v * w);
+    }
+    return;
+  }
   // Pass 2. Vector strips cover the columns [r, w − r) of the rows [r, h − r) in groups of 2P.
-  const Eigen::Index r = options.smoothing_radius;
-  const Scalar ming = options.min_gradient;
   constexpr Eigen::Index kStrip = 2 * Eigen::internal::packet_traits<Scalar>::size;
   constexpr bool kVector = kStrip > 2;
   std::vector<Scalar> su(static_cast<std::size_t>(w)), sv(static_cast<std::size_t>(w));
