@@ -34,33 +34,18 @@ struct Scene {
   graspkit::CameraIntrinsics<float> k;
 };
 
-// A cluttered table: 3 boxes, 2 cylinders, a sphere; 1 mm noise and 20 holes.
+// The cluttered table of synthetic_scenes.hpp (3 boxes, 2 cylinders, a sphere at 0.6 m); 1 mm
+// noise and 20 holes.
 Scene make_scene(int width, int height, double f) {
   Scene s;
-  s.cam.width = width;
-  s.cam.height = height;
-  s.cam.cx = 0.5 * (width - 1);
-  s.cam.cy = 0.5 * (height - 1);
-  s.cam.fx = s.cam.fy = f;
-  s.scene.table_depth = 0.6;
-  const double sx = 0.6 * 0.5 * width / f, sy = 0.6 * 0.5 * height / f;  // half view at table
-  s.scene.boxes.push_back({Eigen::Vector2d(-0.5 * sx, -0.4 * sy), 0.3, {0.02, 0.035}, 0.05});
-  s.scene.boxes.push_back({Eigen::Vector2d(0.1 * sx, 0.5 * sy), -0.7, {0.015, 0.05}, 0.04});
-  s.scene.boxes.push_back({Eigen::Vector2d(0.55 * sx, -0.2 * sy), 1.1, {0.03, 0.03}, 0.06});
-  s.scene.cylinders.push_back({Eigen::Vector2d(0.0, -0.3 * sy), 0.025, 0.07});
-  s.scene.cylinders.push_back({Eigen::Vector2d(-0.55 * sx, 0.45 * sy), 0.035, 0.05});
-  s.scene.spheres.push_back({Eigen::Vector2d(0.5 * sx, 0.5 * sy), 0.03});
+  s.cam = syn::centred_camera(width, height, f);
+  s.scene = syn::cluttered_table(s.cam);
   s.depth = syn::render_depth<float>(s.scene, s.cam);
   s.ids = syn::render_ids(s.scene, s.cam);
   std::mt19937 rng{kSeed};
   syn::add_noise(s.depth, rng, 0.001);
   syn::add_holes<float>(s.depth, rng, 20, 3, 0.0f);
-  s.k = {static_cast<float>(f),
-         static_cast<float>(f),
-         static_cast<float>(s.cam.cx),
-         static_cast<float>(s.cam.cy),
-         width,
-         height};
+  s.k = syn::intrinsics_of<float>(s.cam);
   return s;
 }
 
@@ -105,11 +90,14 @@ void BM_GradientNormals640x480(benchmark::State& state) {
 }
 BENCHMARK(BM_GradientNormals640x480)->Arg(0)->Arg(3)->Unit(benchmark::kMillisecond);
 
-// Same, reusing the output buffers (no allocation / page faults in the timed loop).
+// Same, reusing the output buffers (no allocation / page faults in the timed loop): the
+// like-for-like comparison with the OpenCV siblings below (which reuse their cv::Mat outputs).
+// Args: radius, window (0 = kCoherent, 1 = kBox: the same work as Sobel + boxFilter).
 void BM_GradientNormalsReuse640x480(benchmark::State& state) {
   const Scene& s = vga();
   graspkit::NormalOptions<float> o;
   o.smoothing_radius = static_cast<int>(state.range(0));
+  o.window = static_cast<graspkit::NormalWindow>(state.range(1));
   graspkit::GradientNormals<float> out;
   graspkit::depth_gradient_normals(s.depth, o, out);
   for (auto _ : state) {
@@ -118,7 +106,13 @@ void BM_GradientNormalsReuse640x480(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * s.depth.size());
 }
-BENCHMARK(BM_GradientNormalsReuse640x480)->Arg(0)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GradientNormalsReuse640x480)
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({3, 0})
+    ->Args({3, 1})
+    ->ArgNames({"r", "box"})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_NormalMap3d640x480(benchmark::State& state) {
   const Scene& s = vga();

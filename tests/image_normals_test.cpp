@@ -21,16 +21,6 @@ using ::testing::HasSubstr;
 namespace syn = graspkit::synthetic;
 constexpr unsigned kSeed = 20261213;
 
-template <typename Scalar>
-graspkit::CameraIntrinsics<Scalar> intrinsics_of(const syn::Camera& c) {
-  return {static_cast<Scalar>(c.fx),
-          static_cast<Scalar>(c.fy),
-          static_cast<Scalar>(c.cx),
-          static_cast<Scalar>(c.cy),
-          c.width,
-          c.height};
-}
-
 template <typename F>
 void expect_invalid(F&& f, const std::string& text) {
   try {
@@ -140,11 +130,7 @@ TYPED_TEST(ImageNormals, SilhouetteNormalPointsIntoTheObject) {
 // table are not edges and do not create edges around them.
 TYPED_TEST(ImageNormals, EdgesAreTheSilhouetteAndIgnoreHoles) {
   using S = TypeParam;
-  syn::Camera cam;
-  cam.width = 160;
-  cam.height = 120;
-  cam.cx = 79.5;
-  cam.cy = 59.5;
+  const syn::Camera cam = syn::centred_camera(160, 120, 600);
   syn::Scene scene;
   scene.table_depth = 0.6;
   scene.boxes.push_back({Eigen::Vector2d(0.004, -0.003), 0.3, Eigen::Vector2d(0.02, 0.015), 0.05});
@@ -168,7 +154,7 @@ TYPED_TEST(ImageNormals, EdgesAreTheSilhouetteAndIgnoreHoles) {
       EXPECT_EQ(edges(v, u), expect ? 1 : 0) << u << "," << v;
     }
   }
-  const auto map = graspkit::normal_map(intrinsics_of<S>(cam), depth);
+  const auto map = graspkit::normal_map(syn::intrinsics_of<S>(cam), depth);
   EXPECT_EQ(map.edges, edges);
 }
 
@@ -192,7 +178,7 @@ TYPED_TEST(ImageNormals, PlaneNormalsAreExact) {
     }
   }
   syn::fill_disc<S>(depth, {30, 20}, 3, S(0));
-  const auto map = graspkit::normal_map(intrinsics_of<S>(cam), depth);
+  const auto map = graspkit::normal_map(syn::intrinsics_of<S>(cam), depth);
   const double tol = std::is_same_v<S, float> ? 2e-3 : 1e-9;
   for (int v = 0; v < cam.height; ++v) {
     for (int u = 0; u < cam.width; ++u) {
@@ -220,7 +206,7 @@ TYPED_TEST(ImageNormals, CurvedAndSilhouette3dNormals) {
   // Centred under the camera: its side faces are back-facing, only the top face is seen.
   scene.boxes.push_back({Eigen::Vector2d(0.0, 0.0), 0.0, Eigen::Vector2d(0.02, 0.02), 0.05});
   const auto depth = syn::render_depth<S>(scene, cam);
-  const auto map = graspkit::normal_map(intrinsics_of<S>(cam), depth);
+  const auto map = graspkit::normal_map(syn::intrinsics_of<S>(cam), depth);
   int sphere_checked = 0;
   for (int v = 0; v < cam.height; ++v) {
     for (int u = 0; u < cam.width; ++u) {
@@ -253,9 +239,9 @@ TYPED_TEST(ImageNormals, CurvedAndSilhouette3dNormals) {
   // The buffer-reusing normal_map() overload equals the returning one (out first filled from
   // another image of the same size).
   graspkit::NormalMap<S> reused_map = graspkit::normal_map(
-      intrinsics_of<S>(cam),
+      syn::intrinsics_of<S>(cam),
       graspkit::ImageX<S>(graspkit::ImageX<S>::Constant(cam.height, cam.width, S(0.3))));
-  graspkit::normal_map(intrinsics_of<S>(cam), depth, {}, reused_map);
+  graspkit::normal_map(syn::intrinsics_of<S>(cam), depth, {}, reused_map);
   EXPECT_EQ(reused_map.normals, map.normals);
   EXPECT_EQ(reused_map.normals_valid, map.normals_valid);
   EXPECT_EQ(reused_map.edges, map.edges);
@@ -365,9 +351,9 @@ TYPED_TEST(ImageNormals, BoxWindowIsTheClampedGradientSum) {
             }
           }
           const double len = std::hypot(su, sv);
-          const bool expect = depth(v, u) > 0 && g.gradient_u(v, u) * g.gradient_u(v, u) +
-                                                         g.gradient_v(v, u) * g.gradient_v(v, u) >
-                                                     0;
+          const bool expect =
+              depth(v, u) > 0 &&
+              g.gradient_u(v, u) * g.gradient_u(v, u) + g.gradient_v(v, u) * g.gradient_v(v, u) > 0;
           if (!expect || len < 1e-6) {  // (|G| ~ rounding: direction undefined, skip)
             if (!expect) {
               EXPECT_EQ(g.valid(v, u), 0) << u << "," << v;

@@ -542,6 +542,30 @@ inline void sobel_row(const Scalar* r0, const Scalar* r1, const Scalar* r2, Eige
   }
 }
 
+/// Column sums of the box pass: out[u] = (((a_0[u] + a_1[u]) + …) + a_{n−1}[u]) for the rows
+/// a_i = base + (first + i) · w, i < n (n ≥ 1; the first term alone equals 0 + it: gradients are
+/// never −0).
+template <typename Scalar>
+inline void box_columns(const Scalar* base, Eigen::Index first, Eigen::Index n, Eigen::Index w,
+                        Scalar* out) noexcept {
+  const Scalar* a = base + first * w;
+  for (Eigen::Index u = 0; u < w; ++u) out[u] = a[u];
+  for (Eigen::Index i = 1; i < n; ++i) {
+    const Scalar* b = a + i * w;
+    for (Eigen::Index u = 0; u < w; ++u) out[u] += b[u];
+  }
+}
+
+/// Interior row sums of the box pass: out[u] = Σ_{k = −r..r} c[u + k] in increasing k, for u in
+/// [ib, ie) (all u + k inside the row).
+template <typename Scalar>
+inline void box_rows(const Scalar* c, Eigen::Index ib, Eigen::Index ie, Eigen::Index r,
+                     Scalar* out) noexcept {
+  for (Eigen::Index u = ib; u < ie; ++u) out[u] = c[u - r];
+  for (Eigen::Index k = -r + 1; k <= r; ++k)
+    for (Eigen::Index u = ib; u < ie; ++u) out[u] += c[u + k];
+}
+
 // Runtime dispatch to AVX2 for the float row kernels when the build targets plain x86-64 (SSE2)
 // and the CPU has AVX2 (as OpenCV dispatches its filters). target("avx2") does not enable FMA,
 // so no multiply-add is contracted: the AVX2 kernels give bit-identical results.
@@ -560,6 +584,25 @@ __attribute__((target("avx2"))) inline void sobel_row_avx2(const float* r0, cons
         ((r0[u + 1] - r0[u - 1]) + 2.0f * (r1[u + 1] - r1[u - 1]) + (r2[u + 1] - r2[u - 1])) / 8.0f;
     gvr[u] = ((r2[u - 1] - r0[u - 1]) + 2.0f * (r2[u] - r0[u]) + (r2[u + 1] - r0[u + 1])) / 8.0f;
   }
+}
+
+__attribute__((target("avx2"))) inline void box_columns_avx2(const float* base, Eigen::Index first,
+                                                             Eigen::Index n, Eigen::Index w,
+                                                             float* out) noexcept {
+  const float* a = base + first * w;
+  for (Eigen::Index u = 0; u < w; ++u) out[u] = a[u];
+  for (Eigen::Index i = 1; i < n; ++i) {
+    const float* b = a + i * w;
+    for (Eigen::Index u = 0; u < w; ++u) out[u] += b[u];
+  }
+}
+
+__attribute__((target("avx2"))) inline void box_rows_avx2(const float* c, Eigen::Index ib,
+                                                          Eigen::Index ie, Eigen::Index r,
+                                                          float* out) noexcept {
+  for (Eigen::Index u = ib; u < ie; ++u) out[u] = c[u - r];
+  for (Eigen::Index k = -r + 1; k <= r; ++k)
+    for (Eigen::Index u = ib; u < ie; ++u) out[u] += c[u + k];
 }
 
 /// finish_row()'s float SSE2 loop with 8 lanes; returns the first column it did not process.
@@ -769,30 +812,33 @@ void gradient_normals_into(const DepthRef<Scalar>& depth, const NormalOptions<Sc
     // Both loops run over contiguous rows (the compiler vectorises them); O(r) per pixel.
     std::vector<Scalar> cu(static_cast<std::size_t>(w)), cv(static_cast<std::size_t>(w));
     std::vector<Scalar> bu(static_cast<std::size_t>(w)), bv(static_cast<std::size_t>(w));
+    Scalar* cup = cu.data();
+    Scalar* cvp = cv.data();
+    Scalar* bup = bu.data();
+    Scalar* bvp = bv.data();
+    bool avx2 = false;
+#if defined(GRASPKIT_NORMALS_AVX2_DISPATCH)
+    if constexpr (std::is_same_v<Scalar, float>) avx2 = cpu_has_avx2();
+#endif
     for (Eigen::Index v = 0; v < h; ++v) {
-      std::fill(cu.begin(), cu.end(), Scalar(0));
-      std::fill(cv.begin(), cv.end(), Scalar(0));
-      Scalar* cup = cu.data();
-      Scalar* cvp = cv.data();
-      for (Eigen::Index qv = std::max<Eigen::Index>(0, v - r);
-           qv <= std::min<Eigen::Index>(h - 1, v + r); ++qv) {
-        const Scalar* a = gu_data + qv * w;
-        const Scalar* b = gv_data + qv * w;
-        for (Eigen::Index u = 0; u < w; ++u) {
-          cup[u] += a[u];
-          cvp[u] += b[u];
+      const Eigen::Index q0 = std::max<Eigen::Index>(0, v - r);
+      const Eigen::Index nq = std::min<Eigen::Index>(h - 1, v + r) - q0 + 1;
+      const Eigen::Index ib = std::min(r, w), ie = std::max(ib, w - r);  // interior [ib, ie)
+#if defined(GRASPKIT_NORMALS_AVX2_DISPATCH)
+      if constexpr (std::is_same_v<Scalar, float>) {
+        if (avx2) {
+          box_columns_avx2(gu_data, q0, nq, w, cup);
+          box_columns_avx2(gv_data, q0, nq, w, cvp);
+          box_rows_avx2(cup, ib, ie, r, bup);
+          box_rows_avx2(cvp, ib, ie, r, bvp);
         }
       }
-      Scalar* bup = bu.data();
-      Scalar* bvp = bv.data();
-      const Eigen::Index ib = std::min(r, w), ie = std::max(ib, w - r);  // interior [ib, ie)
-      std::fill(bu.begin() + ib, bu.begin() + ie, Scalar(0));
-      std::fill(bv.begin() + ib, bv.begin() + ie, Scalar(0));
-      for (Eigen::Index k = -r; k <= r; ++k) {
-        for (Eigen::Index u = ib; u < ie; ++u) {
-          bup[u] += cup[u + k];
-          bvp[u] += cvp[u + k];
-        }
+#endif
+      if (!avx2) {
+        box_columns(gu_data, q0, nq, w, cup);
+        box_columns(gv_data, q0, nq, w, cvp);
+        box_rows(cup, ib, ie, r, bup);
+        box_rows(cvp, ib, ie, r, bvp);
       }
       auto clamped = [&](Eigen::Index u) {
         Scalar x = 0, y = 0;
