@@ -259,15 +259,11 @@ struct SmallScene {
 
 SmallScene small_box_scene(double yaw) {
   SmallScene s;
-  s.cam.width = 121;
-  s.cam.height = 101;
-  s.cam.cx = 60;
-  s.cam.cy = 50;
-  s.cam.fx = s.cam.fy = 400;
+  s.cam = syn::centred_camera(121, 101, 400);  // principal point (60, 50)
   s.scene.table_depth = 0.5;
   s.scene.boxes.push_back({Eigen::Vector2d(0.002, 0.001), yaw, Eigen::Vector2d(0.015, 0.03), 0.04});
   s.depth = syn::render_depth<double>(s.scene, s.cam);
-  s.k = {s.cam.fx, s.cam.fy, s.cam.cx, s.cam.cy, s.cam.width, s.cam.height};
+  s.k = syn::intrinsics_of<double>(s.cam);
   return s;
 }
 

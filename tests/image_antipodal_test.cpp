@@ -20,16 +20,6 @@ namespace syn = graspkit::synthetic;
 constexpr unsigned kSeed = 424242;
 constexpr double kPi = 3.14159265358979323846;
 
-template <typename Scalar>
-graspkit::CameraIntrinsics<Scalar> intrinsics_of(const syn::Camera& c) {
-  return {static_cast<Scalar>(c.fx),
-          static_cast<Scalar>(c.fy),
-          static_cast<Scalar>(c.cx),
-          static_cast<Scalar>(c.cy),
-          c.width,
-          c.height};
-}
-
 template <typename F>
 void expect_invalid(F&& f, const std::string& text) {
   try {
@@ -38,14 +28,6 @@ void expect_invalid(F&& f, const std::string& text) {
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr(text));
   }
-}
-
-// Camera looking down from `table` metres with a focal length giving a pixel footprint of
-// 0.8 mm at the table (so the ±0.5 px contact quantisation stays below 1 mm in width).
-syn::Camera camera_for(double table) {
-  syn::Camera cam;
-  cam.fx = cam.fy = table / 0.0008;
-  return cam;
 }
 
 template <typename Scalar>
@@ -58,13 +40,13 @@ TYPED_TEST_SUITE(Antipodal, Scalars);
 TYPED_TEST(Antipodal, BoxAcrossFacesHasAnalyticContactsAndWidth) {
   using S = TypeParam;
   for (const double table : {0.45, 0.6, 0.8}) {
-    const syn::Camera cam = camera_for(table);
+    const syn::Camera cam = syn::camera_for(table);
     syn::Scene scene;
     scene.table_depth = table;
     const double a = 0.021, b = 0.0315, height = 0.04;
     scene.boxes.push_back({Eigen::Vector2d(0.001, -0.002), 0.0, Eigen::Vector2d(a, b), height});
     const auto depth = syn::render_depth<S>(scene, cam);
-    const auto k = intrinsics_of<S>(cam);
+    const auto k = syn::intrinsics_of<S>(cam);
     const double top = table - height;
     const Eigen::Vector2d centre_px = syn::project(cam, Eigen::Vector3d(0.001, -0.002, top));
     graspkit::AntipodalOptions<S> opt;
@@ -98,13 +80,13 @@ TYPED_TEST(Antipodal, BoxAcrossFacesHasAnalyticContactsAndWidth) {
 // phi <= atan(mu). The box is yawed, so the silhouette normals come from staircase edges.
 TYPED_TEST(Antipodal, FrictionConeVerdictMatchesAnalyticAngle) {
   using S = TypeParam;
-  const syn::Camera cam = camera_for(0.6);
+  const syn::Camera cam = syn::camera_for(0.6);
   for (const double yaw : {0.0, 0.35}) {
     syn::Scene scene;
     scene.table_depth = 0.6;
     scene.boxes.push_back({Eigen::Vector2d(0, 0), yaw, Eigen::Vector2d(0.015, 0.07), 0.05});
     const auto depth = syn::render_depth<S>(scene, cam);
-    const auto k = intrinsics_of<S>(cam);
+    const auto k = syn::intrinsics_of<S>(cam);
     const auto map = graspkit::depth_gradient_normals(depth);
     graspkit::AntipodalOptions<S> opt;
     opt.background_depth = S(0.6);
@@ -144,13 +126,13 @@ TYPED_TEST(Antipodal, FrictionConeVerdictMatchesAnalyticAngle) {
 // the centre meets normals asin(delta / r) off the axis.
 TYPED_TEST(Antipodal, CylinderChords) {
   using S = TypeParam;
-  const syn::Camera cam = camera_for(0.55);
+  const syn::Camera cam = syn::camera_for(0.55);
   syn::Scene scene;
   scene.table_depth = 0.55;
   const double r = 0.03, height = 0.06, top = 0.55 - height;
   scene.cylinders.push_back({Eigen::Vector2d(0, 0), r, height});
   const auto depth = syn::render_depth<S>(scene, cam);
-  const auto k = intrinsics_of<S>(cam);
+  const auto k = syn::intrinsics_of<S>(cam);
   graspkit::AntipodalOptions<S> opt;
   opt.background_depth = S(0.55);
   opt.friction = S(0.3);
@@ -186,7 +168,7 @@ TYPED_TEST(Antipodal, CylinderChords) {
 // quantisation: tolerance 1.5 mm.
 TYPED_TEST(Antipodal, SphereOccludingContourWidth) {
   using S = TypeParam;
-  const syn::Camera cam = camera_for(0.5);
+  const syn::Camera cam = syn::camera_for(0.5);
   syn::Scene scene;
   scene.table_depth = 0.5;
   const double r = 0.025, dist = 0.5 - r;
@@ -197,7 +179,7 @@ TYPED_TEST(Antipodal, SphereOccludingContourWidth) {
   opt.friction = S(0.2);
   for (const double theta : {0.0, 0.4, 1.3, 2.9}) {
     const auto g = graspkit::evaluate_grasp(
-        intrinsics_of<S>(cam), depth,
+        syn::intrinsics_of<S>(cam), depth,
         graspkit::GraspCandidate<S>{S(319.5), S(239.5), static_cast<S>(theta), S(0)}, {}, opt);
     EXPECT_EQ(g.status, GraspStatus::kAccepted);
     EXPECT_NEAR(g.width_m, 2 * r * std::sqrt(1 - r * r / (dist * dist)), 1.5e-3) << theta;
@@ -207,8 +189,8 @@ TYPED_TEST(Antipodal, SphereOccludingContourWidth) {
 // Refinement turns the axis to the contact normals, recentres, converges and is idempotent.
 TYPED_TEST(Antipodal, RefinementFindsTheFaceNormalAndIsIdempotent) {
   using S = TypeParam;
-  const syn::Camera cam = camera_for(0.6);
-  const auto k = intrinsics_of<S>(cam);
+  const syn::Camera cam = syn::camera_for(0.6);
+  const auto k = syn::intrinsics_of<S>(cam);
   graspkit::AntipodalOptions<S> opt;
   opt.background_depth = S(0.6);
   opt.friction = S(0.5);
@@ -243,8 +225,8 @@ TYPED_TEST(Antipodal, RefinementFindsTheFaceNormalAndIsIdempotent) {
 
 TYPED_TEST(Antipodal, WidthLimitAndStatuses) {
   using S = TypeParam;
-  const syn::Camera cam = camera_for(0.6);
-  const auto k = intrinsics_of<S>(cam);
+  const syn::Camera cam = syn::camera_for(0.6);
+  const auto k = syn::intrinsics_of<S>(cam);
   syn::Scene scene;
   scene.table_depth = 0.6;
   // 8.0 cm fits the 8.5 cm gripper, 9.0 cm does not (the jaw would start on the box).
@@ -284,7 +266,7 @@ TYPED_TEST(Antipodal, WidthLimitAndStatuses) {
 TYPED_TEST(Antipodal, HolesNoiseAndBorderNeverYieldAContact) {
   using S = TypeParam;
   std::mt19937 rng{kSeed};
-  const syn::Camera cam = camera_for(0.6);
+  const syn::Camera cam = syn::camera_for(0.6);
   syn::Scene scene;
   scene.table_depth = 0.6;
   auto depth = syn::render_depth<S>(scene, cam);
@@ -303,7 +285,7 @@ TYPED_TEST(Antipodal, HolesNoiseAndBorderNeverYieldAContact) {
   // Border candidates whose jaws start outside the image.
   cands.push_back({S(0), S(0), S(0.3), S(-1)});
   cands.push_back({S(639), S(479), S(2.0), S(-1)});
-  const auto res = graspkit::refine_grasps(intrinsics_of<S>(cam), depth, cands, {}, opt);
+  const auto res = graspkit::refine_grasps(syn::intrinsics_of<S>(cam), depth, cands, {}, opt);
   ASSERT_EQ(res.grasps.size(), cands.size());
   int missing = 0;
   for (std::size_t i = 0; i < cands.size(); ++i) {
@@ -320,8 +302,8 @@ TYPED_TEST(Antipodal, HolesNoiseAndBorderNeverYieldAContact) {
 // border gives kNoContact on that side.
 TYPED_TEST(Antipodal, HoleBesideObjectAndObjectCutByBorder) {
   using S = TypeParam;
-  const syn::Camera cam = camera_for(0.6);
-  const auto k = intrinsics_of<S>(cam);
+  const syn::Camera cam = syn::camera_for(0.6);
+  const auto k = syn::intrinsics_of<S>(cam);
   syn::Scene scene;
   scene.table_depth = 0.6;
   scene.boxes.push_back({Eigen::Vector2d(0, 0), 0.0, Eigen::Vector2d(0.02, 0.02), 0.05});
@@ -346,8 +328,8 @@ TYPED_TEST(Antipodal, HoleBesideObjectAndObjectCutByBorder) {
 }
 
 TEST(AntipodalSelection, BestAcceptedFallbackAndEmpty) {
-  const syn::Camera cam = camera_for(0.6);
-  const auto k = intrinsics_of<double>(cam);
+  const syn::Camera cam = syn::camera_for(0.6);
+  const auto k = syn::intrinsics_of<double>(cam);
   syn::Scene scene;
   scene.table_depth = 0.6;
   scene.boxes.push_back({Eigen::Vector2d(0, 0), 0.0, Eigen::Vector2d(0.02, 0.05), 0.05});

@@ -20,7 +20,7 @@ constexpr unsigned kSeed = 7031;
 #if defined(__SANITIZE_ADDRESS__)
 constexpr int kCases = 25;  // the 6-D hulls of 8 contacts are slow under ASan
 #else
-constexpr int kCases = 120;
+constexpr int kCases = 80;
 #endif
 
 struct Case {

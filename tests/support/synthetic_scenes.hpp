@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "graspkit/core/types.hpp"
+#include "graspkit/image/camera.hpp"
 
 namespace graspkit {
 namespace synthetic {
@@ -241,6 +242,53 @@ void add_noise(ImageX<Scalar>& depth, Urbg& rng, double sigma) {
     const double e = n(rng);
     if (z > 0 && std::isfinite(static_cast<double>(z))) z = static_cast<Scalar>(z + e);
   }
+}
+
+/// The graspkit intrinsics of a synthetic camera, in Scalar.
+template <typename Scalar>
+CameraIntrinsics<Scalar> intrinsics_of(const Camera& c) {
+  return {static_cast<Scalar>(c.fx),
+          static_cast<Scalar>(c.fy),
+          static_cast<Scalar>(c.cx),
+          static_cast<Scalar>(c.cy),
+          c.width,
+          c.height};
+}
+
+/// A width × height camera with focal length f (pixels) and the principal point at the image
+/// centre ((width − 1)/2, (height − 1)/2).
+inline Camera centred_camera(int width, int height, double f) {
+  Camera c;
+  c.width = width;
+  c.height = height;
+  c.cx = 0.5 * (width - 1);
+  c.cy = 0.5 * (height - 1);
+  c.fx = c.fy = f;
+  return c;
+}
+
+/// A camera looking down from `table` metres whose pixel footprint at the table is `footprint`
+/// metres (default 0.8 mm: the ±0.5 px contact quantisation stays below 1 mm in width);
+/// 640 × 480, principal point (319.5, 239.5).
+inline Camera camera_for(double table, double footprint = 0.0008) {
+  Camera cam;
+  cam.fx = cam.fy = table / footprint;
+  return cam;
+}
+
+/// A cluttered table at 0.6 m seen by `cam`: 3 rotated boxes, 2 cylinders and a sphere spread
+/// over the view (positions relative to the half view at the table).
+inline Scene cluttered_table(const Camera& cam) {
+  Scene s;
+  s.table_depth = 0.6;
+  const double sx = 0.6 * 0.5 * cam.width / cam.fx, sy = 0.6 * 0.5 * cam.height / cam.fy;
+  s.boxes.push_back({Eigen::Vector2d(-0.5 * sx, -0.4 * sy), 0.3, {0.02, 0.035}, 0.05});
+  s.boxes.push_back({Eigen::Vector2d(0.1 * sx, 0.5 * sy), -0.7, {0.015, 0.05}, 0.04});
+  s.boxes.push_back({Eigen::Vector2d(0.55 * sx, -0.2 * sy), 1.1, {0.03, 0.03}, 0.06});
+  s.cylinders.push_back({Eigen::Vector2d(0.0, -0.3 * sy), 0.025, 0.07});
+  s.cylinders.push_back({Eigen::Vector2d(-0.55 * sx, 0.45 * sy), 0.035, 0.05});
+  s.spheres.push_back({Eigen::Vector2d(0.5 * sx, 0.5 * sy), 0.03});
+  return s;
 }
 
 }  // namespace synthetic

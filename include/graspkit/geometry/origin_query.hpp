@@ -5,23 +5,34 @@
 #include <cmath>
 #include <limits>
 #include <type_traits>
-#include <utility>
 #include <vector>
 
 #include "graspkit/core/error.hpp"
+#include "graspkit/geometry/detail/hull_input.hpp"
 #include "graspkit/geometry/detail/hull_linalg.hpp"
-#include "graspkit/geometry/detail/quickhull_engine.hpp"
+#include "graspkit/geometry/detail/origin_query_engine.hpp"
 
 /// @file
-/// Where is the origin relative to conv(points), and how deep inside? A Quickhull driven by the
-/// facet nearest the origin (the expanding-polytope scheme of Zheng 2013, "An efficient
-/// algorithm for a grasp quality measure", IEEE T-RO 29(2)), which does not build the whole
-/// hull: starting from a well-conditioned simplex, it repeatedly takes the facet f with the
-/// smallest offset b_f, queries the support point of the points in direction n_f and either
-/// confirms f as a facet of the full hull (no point beyond it by more than tol) or inserts the
-/// support point. With the origin inside the partial hull, min_f b_f is a lower bound of the
-/// signed margin ε = min over the full hull's facets of b_f (the hull only grows) and every
-/// support value max_j n_fᵀx_j is an upper bound; a confirmed nearest facet closes the gap.
+/// Where is the origin relative to conv(points), and how deep inside? The expanding-polytope
+/// scheme of Zheng 2013 ("An efficient algorithm for a grasp quality measure", IEEE T-RO 29(2)),
+/// which does not build the whole hull: starting from a simplex of input points, it repeatedly
+/// takes the facet f of the partial hull P with the smallest offset b_f, queries the support
+/// value h(n_f) = max_j n_fᵀx_j and either confirms f (no point beyond it by more than tol) or
+/// inserts the support point into P.
+///
+/// Bounds (see docs/quality.md, "Origin query"). The signed margin is ε = min_f b_f over the
+/// facets of the full hull.
+///  * Upper: ε ≤ h(u) for every unit u when the origin is inside (the ball of radius ε lies in
+///    the hull), so the smallest support value seen is an upper bound.
+///  * Lower: P's boundary is a closed simplicial cycle of input points; if every facet has
+///    min_i n_fᵀv_i ≥ r > 0 over its vertices, every segment from the origin to a point outside
+///    conv(points) crosses some facet simplex S at a point y with ‖y‖ ≥ n_Sᵀy ≥ r, so the ball
+///    of radius r is inside conv(points). This holds for any unit n_S (an inaccurate plane only
+///    weakens the bound) and needs no convexity of P.
+/// The query terminates: every point is inserted at most once, a popped facet is either
+/// confirmed, replaced by an insertion or set aside ("stuck"), and the facets created are
+/// bounded by OriginQueryOptions::max_facets. When it cannot close the gap between the bounds
+/// (numerical breakdown on near-degenerate input, or the budget) it says so (`stop`, `exact`).
 
 namespace graspkit {
 
@@ -31,22 +42,40 @@ enum class OriginStatus {
   kBoundary,          ///< on the boundary within tolerance (|margin| <= tolerance)
   kOutside,           ///< outside by more than tolerance
   kLowerDimensional,  ///< the points' affine rank is < Dim (or fewer than Dim+1 points)
-  kEmpty              ///< no points
+  kEmpty,             ///< no points
+  kUndecided          ///< the query stopped (see OriginQueryStop) before the bounds decided
+};
+
+/// Why origin_query() stopped.
+enum class OriginQueryStop {
+  kConverged,  ///< a nearest facet was confirmed (exact unless a stuck facet holds the bound)
+  kEarlyExit,  ///< the bounds decided the early-exit threshold
+  kStalled,    ///< numerical breakdown: facets left whose gap could not be closed
+  kBudget,     ///< options.max_facets reached
+  kDegenerate  ///< no query: empty or lower-dimensional input
 };
 
 /// Options of origin_query().
 template <typename Scalar = double>
 struct OriginQueryOptions {
   /// Relative distance tolerance (times the bounding-box half-diagonal R), as in
-  /// QuickhullOptions: tol = relative_tolerance·R + 8·Dim·eps(double)·max|x_ij|.
+  /// QuickhullOptions: tol = relative_tolerance·R + 8·Dim·eps(double)·max|x_ij|. A point is
+  /// beyond a facet when its distance exceeds tol.
   Scalar relative_tolerance = Scalar(64) * std::numeric_limits<Scalar>::epsilon();
   /// Absolute distance tolerance; used instead when > 0.
   Scalar absolute_tolerance = 0;
   /// With early_exit, stop as soon as the bounds decide margin > threshold (status kInside,
   /// lower bound > threshold) or margin <= threshold (upper bound <= threshold).
   bool early_exit = false;
-  /// The threshold of early_exit.
+  /// The threshold of early_exit (the quality API uses its tolerance t > 0). The status tells
+  /// the side when the bounds also decide it, else it is kUndecided.
   Scalar threshold = 0;
+  /// The result is `exact` when margin_upper − margin_lower ≤ max(tol, relative_accuracy ·
+  /// |margin_upper|). Default 0 (gap within tol). Must be finite and >= 0.
+  Scalar relative_accuracy = 0;
+  /// Budget of facets created by insertions (bounds the time); 0 = automatic (2^20).
+  /// Must be >= 0. When reached, the query stops with OriginQueryStop::kBudget.
+  long max_facets = 0;
 };
 
 /// Result of origin_query(). The signed margin is ε = min_f b_f over the facets n_fᵀx ≤ b_f of
@@ -54,27 +83,36 @@ struct OriginQueryOptions {
 template <typename Scalar = double>
 struct OriginQueryResult {
   OriginStatus status = OriginStatus::kEmpty;
-  /// Lower bound of ε (−inf when unknown, e.g. origin outside).
+  /// Why the query stopped.
+  OriginQueryStop stop = OriginQueryStop::kDegenerate;
+  /// Lower bound of ε (−inf when unknown, e.g. the origin outside the partial hull).
   Scalar margin_lower = -std::numeric_limits<Scalar>::infinity();
-  /// Upper bound of ε (+inf when unknown).
+  /// Upper bound of ε when the origin is inside; when it is outside, the (negative) offset of a
+  /// confirmed facet of the hull with the origin beyond it (+inf when unknown).
   Scalar margin_upper = std::numeric_limits<Scalar>::infinity();
-  /// True when margin_lower == margin_upper is the exact ε (inside or boundary, no early exit).
+  /// True when the bounds meet (within the accuracy of OriginQueryOptions): ε = margin().
   bool exact = false;
   /// True when the query stopped early on the threshold test.
   bool early_exit = false;
-  /// Unit normal of the facet realising margin_upper (the nearest facet when exact); Dim
+  /// Unit normal of the direction realising margin_upper (the nearest facet when exact); Dim
   /// entries (no heap: at most 8).
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, detail::kHullMaxDim, 1> normal;
   /// Affine rank of the points (Dim unless kLowerDimensional; −1 when empty).
   int affine_rank = -1;
-  /// Support queries performed.
+  /// Support queries performed (facets popped).
   int iterations = 0;
+  /// Points inserted into the partial hull (after the initial simplex).
+  int num_inserted = 0;
   /// Simplices of the partial hull when the query stopped.
   int num_simplices = 0;
+  /// Facets created by the insertions.
+  long num_facets_created = 0;
   /// The absolute distance tolerance used.
   Scalar tolerance = 0;
-  /// ε when exact, otherwise the best known value (the upper bound).
-  [[nodiscard]] Scalar margin() const noexcept { return exact ? margin_lower : margin_upper; }
+  /// The best value of ε: margin_upper when finite, otherwise margin_lower.
+  [[nodiscard]] Scalar margin() const noexcept {
+    return std::isfinite(margin_upper) ? margin_upper : margin_lower;
+  }
 };
 
 /// Reusable state of origin_query(): repeated queries reuse every buffer (no heap traffic
@@ -109,40 +147,98 @@ class OriginQueryWorkspace {
  private:
   using Real = double;
   using LD = long double;
+  using Engine = detail::OriginQueryEngine<Dim>;
+  static constexpr int kMax = detail::kHullMaxDim;
 
   template <typename Derived>
   static void validate(const Eigen::MatrixBase<Derived>& points,
                        const OriginQueryOptions<Scalar>& options, const char* fn) {
-    if (Dim != Eigen::Dynamic) {
-      detail::require(points.rows() == Dim, fn, "points must have Dim = ", Dim,
-                      " rows (one point per column), got ", points.rows(), " rows");
-    } else {
-      detail::require(points.rows() >= 2 && points.rows() <= detail::kHullMaxDim, fn,
-                      "points.rows() (the dimension) must be in 2..", detail::kHullMaxDim, ", got ",
-                      points.rows());
-    }
-    detail::require(points.cols() < (Eigen::Index{1} << 30), fn,
-                    "too many points: ", points.cols());
-    detail::require_finite(points, fn, "points");
-    detail::require(std::isfinite(options.relative_tolerance) && options.relative_tolerance >= 0,
-                    fn, "options.relative_tolerance must be finite and >= 0, got ",
-                    options.relative_tolerance);
-    detail::require(std::isfinite(options.absolute_tolerance) && options.absolute_tolerance >= 0,
-                    fn, "options.absolute_tolerance must be finite and >= 0, got ",
-                    options.absolute_tolerance);
+    detail::validate_hull_points<Dim>(points, 2, fn);
+    detail::validate_hull_tolerances(options.relative_tolerance, options.absolute_tolerance, fn);
     detail::require(std::isfinite(options.threshold), fn, "options.threshold must be finite, got ",
                     options.threshold);
+    detail::require(std::isfinite(options.relative_accuracy) && options.relative_accuracy >= 0, fn,
+                    "options.relative_accuracy must be finite and >= 0, got ",
+                    options.relative_accuracy);
+    detail::require(options.max_facets >= 0, fn, "options.max_facets must be >= 0, got ",
+                    options.max_facets);
   }
 
-  struct Entry {
-    Real offset;
-    int facet;
-    bool operator<(const Entry& o) const { return offset > o.offset; }  // min-heap
-  };
+  /// Support value h(n) = max_j nᵀx_j in double; `best` receives the argmax.
+  Real support(const Real* n, int* best) const {
+    const int d = engine_.dim();
+    const int m = engine_.num_points();
+    Real s = -std::numeric_limits<Real>::infinity();
+    int arg = 0;
+    for (int j = 0; j < m; ++j) {
+      const Real* x = engine_.point(j);
+      Real v = 0;
+      for (int i = 0; i < d; ++i) v += n[i] * x[i];
+      if (v > s) {
+        s = v;
+        arg = j;
+      }
+    }
+    *best = arg;
+    return s;
+  }
 
-  void push(int f) {
-    heap_.push_back(Entry{engine_.foffset(f), f});
-    std::push_heap(heap_.begin(), heap_.end());
+  /// Facet f's plane recomputed in long double through its vertices.
+  struct Refined {
+    Real n[kMax];
+    Real lower;       // min over the vertices of nᵀv
+    Real support;     // max over all points of nᵀx
+    int best_unused;  // the unused point farthest beyond (by > tol), or -1
+  };
+  Refined refine(int f, Real tol) const {
+    const int d = engine_.dim();
+    const int m = engine_.num_points();
+    const auto& F = engine_.facet(f);
+    LD a[kMax * kMax];
+    const Real* x0 = engine_.point(F.v[0]);
+    for (int k = 1; k < d; ++k) {
+      const Real* xk = engine_.point(F.v[k]);
+      for (int i = 0; i < d; ++i)
+        a[(k - 1) * d + i] = static_cast<LD>(xk[i]) - static_cast<LD>(x0[i]);
+    }
+    LD nl[kMax];
+    detail::householder_null_vector(a, d, nl);
+    LD dot = 0;
+    for (int i = 0; i < d; ++i) dot += nl[i] * static_cast<LD>(F.n[i]);
+    if (dot < 0)
+      for (int i = 0; i < d; ++i) nl[i] = -nl[i];
+    Refined r;
+    LD lo = std::numeric_limits<LD>::infinity();
+    for (int k = 0; k < d; ++k) {
+      const Real* x = engine_.point(F.v[k]);
+      LD v = 0;
+      for (int i = 0; i < d; ++i) v += nl[i] * static_cast<LD>(x[i]);
+      lo = std::min(lo, v);
+    }
+    LD hi = -std::numeric_limits<LD>::infinity();
+    LD beyond = static_cast<LD>(tol);
+    r.best_unused = -1;
+    for (int j = 0; j < m; ++j) {
+      const Real* x = engine_.point(j);
+      LD v = 0;
+      for (int i = 0; i < d; ++i) v += nl[i] * static_cast<LD>(x[i]);
+      hi = std::max(hi, v);
+      if (!engine_.used(j) && v - lo > beyond) {
+        beyond = v - lo;
+        r.best_unused = j;
+      }
+    }
+    for (int i = 0; i < d; ++i) r.n[i] = static_cast<Real>(nl[i]);
+    r.lower = static_cast<Real>(lo);
+    r.support = static_cast<Real>(hi);
+    return r;
+  }
+
+  void set_upper(Real s, const Real* n) {
+    if (s < upper_) {
+      upper_ = s;
+      for (int i = 0; i < engine_.dim(); ++i) upper_n_[i] = n[i];
+    }
   }
 
   OriginQueryResult<Scalar> solve(const OriginQueryOptions<Scalar>& options) {
@@ -151,12 +247,9 @@ class OriginQueryWorkspace {
     const int n = engine_.num_points();
     res.normal.setZero(d);
     if (n == 0) return res;
-    Real maxabs = 0, radius = 0;
-    engine_.extent(&maxabs, &radius);
-    const Real tol = options.absolute_tolerance > 0
-                         ? static_cast<Real>(options.absolute_tolerance)
-                         : static_cast<Real>(options.relative_tolerance) * radius +
-                               8 * d * std::numeric_limits<Real>::epsilon() * maxabs;
+    const Real tol = detail::hull_distance_tolerance(static_cast<Real>(options.absolute_tolerance),
+                                                     static_cast<Real>(options.relative_tolerance),
+                                                     engine_.radius(), engine_.max_abs(), d);
     res.tolerance = static_cast<Scalar>(tol);
     const int rank = engine_.compute_rank(tol);
     res.affine_rank = rank;
@@ -165,190 +258,142 @@ class OriginQueryWorkspace {
       res.margin_upper = 0;
       return res;
     }
-    engine_.init_simplex(engine_.pivots(), tol);
-    heap_.clear();
-    for (int f = 0; f <= d; ++f) push(f);
+    const long budget = options.max_facets > 0 ? options.max_facets : (1L << 20);
+    engine_.init_simplex(engine_.pivots(), tol, budget);
     const Real thr = static_cast<Real>(options.threshold);
-    Real upper = std::numeric_limits<Real>::infinity();
-    int upper_facet_normal_src = -1;
-    Real upper_normal[detail::kHullMaxDim] = {};
-    while (!heap_.empty()) {
-      std::pop_heap(heap_.begin(), heap_.end());
-      const Entry e = heap_.back();
-      heap_.pop_back();
-      const int f = e.facet;
-      if (!engine_.alive(f) || engine_.foffset(f) != e.offset) continue;
-      const Real bf = e.offset;
-      // support query in direction n_f
-      const Real* nf = engine_.fnormal(f);
-      int best = -1;
-      Real s = -std::numeric_limits<Real>::infinity();
-      for (int j = 0; j < n; ++j) {
-        const Real* x = engine_.point(j);
-        Real v = 0;
-        for (int i = 0; i < d; ++i) v += nf[i] * x[i];
-        if (v > s) {
-          s = v;
-          best = j;
-        }
-      }
+    const Real rel_acc = static_cast<Real>(options.relative_accuracy);
+    upper_ = std::numeric_limits<Real>::infinity();
+    for (int i = 0; i < d; ++i) upper_n_[i] = 0;
+    Real stuck = std::numeric_limits<Real>::infinity();  // min lower bound of set-aside facets
+    OriginQueryStop stop = OriginQueryStop::kStalled;
+    bool confirmed = false;
+    Real lower = -std::numeric_limits<Real>::infinity();
+    Real confirmed_value = 0;
+    while (true) {
+      Real next = 0;
+      const int f = engine_.nearest(&next);
+      if (f < 0) break;  // every facet set aside
+      const Real bf = engine_.facet(f).b;
+      engine_.take(f);
       ++res.iterations;
-      if (s < upper) {
-        upper = s;
-        upper_facet_normal_src = f;
-        for (int i = 0; i < d; ++i) upper_normal[i] = nf[i];
-      }
-      const bool inside_partial = bf > 0;
-      if (s <= bf + tol) {
-        // f is (up to tol) a facet of the full hull and the nearest facet of the partial hull
-        Real nrm[detail::kHullMaxDim];
-        const Real eps_val = refit(f, tol, nrm);
-        for (int i = 0; i < d; ++i) res.normal(i) = static_cast<Scalar>(nrm[i]);
-        res.margin_upper = static_cast<Scalar>(eps_val);
-        if (inside_partial || eps_val > -tol) {
-          res.margin_lower = res.margin_upper;
-          res.exact = true;
-        }
-        res.status = eps_val > tol    ? OriginStatus::kInside
-                     : eps_val < -tol ? OriginStatus::kOutside
-                                      : OriginStatus::kBoundary;
-        res.num_simplices = count_alive();
-        return res;
-      }
+      int best = 0;
+      const Real s = support(engine_.facet(f).n, &best);
+      set_upper(s, engine_.facet(f).n);
       if (options.early_exit) {
-        if (inside_partial && bf > thr) {
-          // lower bound beats the threshold
-          res.status = bf > tol ? OriginStatus::kInside : OriginStatus::kBoundary;
-          res.margin_lower = static_cast<Scalar>(bf);
-          res.margin_upper = static_cast<Scalar>(upper);
-          for (int i = 0; i < d; ++i) res.normal(i) = static_cast<Scalar>(upper_normal[i]);
-          res.early_exit = true;
-          res.num_simplices = count_alive();
-          return res;
+        const Real lo = std::min(stuck, bf);
+        if (lo > 0 && lo > thr) {
+          lower = lo;
+          stop = OriginQueryStop::kEarlyExit;
+          break;
         }
-        if (upper <= thr) {
-          res.status = upper < -tol   ? OriginStatus::kOutside
-                       : upper <= tol ? OriginStatus::kBoundary
-                                      : OriginStatus::kInside;
-          if (inside_partial) res.margin_lower = static_cast<Scalar>(bf);
-          res.margin_upper = static_cast<Scalar>(upper);
-          for (int i = 0; i < d; ++i) res.normal(i) = static_cast<Scalar>(upper_normal[i]);
-          res.early_exit = true;
-          res.num_simplices = count_alive();
-          return res;
+        if (upper_ <= thr) {
+          lower = std::min(stuck, bf);
+          stop = OriginQueryStop::kEarlyExit;
+          break;
         }
       }
-      if (!engine_.insert_point(best, f)) {
-        // numerical breakdown: report the bounds we have
-        res.status = upper < -tol ? OriginStatus::kOutside
-                     : bf > tol   ? OriginStatus::kInside
-                                  : OriginStatus::kBoundary;
-        if (inside_partial) res.margin_lower = static_cast<Scalar>(bf);
-        res.margin_upper = static_cast<Scalar>(upper);
-        for (int i = 0; i < d; ++i) res.normal(i) = static_cast<Scalar>(upper_normal[i]);
-        res.num_simplices = count_alive();
-        return res;
+      bool confirm = s <= bf + tol;
+      Real lower_f = bf;
+      int insert_point = confirm ? -1 : best;
+      if (!confirm && engine_.used(best)) {
+        // The support point is already a vertex: f's double-precision plane is off (sliver
+        // facet) or P is not convex there. Recompute the plane in long double.
+        const Refined r = refine(f, tol);
+        set_upper(r.support, r.n);
+        lower_f = std::max(bf, r.lower);
+        confirm = r.support <= r.lower + tol;
+        insert_point = confirm ? -1 : r.best_unused;
+        if (insert_point >= 0 && !(engine_.distance(f, engine_.point(insert_point)) > tol))
+          insert_point = -1;  // the double plane must see the point for the insertion
       }
-      for (const int nf2 : engine_.new_facets()) push(nf2);
+      if (confirm) {
+        const Refined r = refine(f, tol);
+        set_upper(r.support, r.n);
+        lower_f = std::max(lower_f, r.lower);
+        lower = std::min({stuck, lower_f, next});
+        confirmed = true;
+        confirmed_value = r.support;
+        for (int i = 0; i < d; ++i) confirmed_n_[i] = r.n[i];
+        stop = OriginQueryStop::kConverged;
+        break;
+      }
+      if (insert_point < 0) {
+        stuck = std::min(stuck, lower_f);  // set f aside; its bound stays in `lower`
+        continue;
+      }
+      const detail::OqInsert ins = engine_.insert(insert_point, f);
+      if (ins == detail::OqInsert::kOk) {
+        ++res.num_inserted;
+      } else if (ins == detail::OqInsert::kBudget) {
+        lower = std::min({stuck, bf, next});
+        stop = OriginQueryStop::kBudget;
+        break;
+      } else {
+        stuck = std::min(stuck, lower_f);
+      }
     }
-    (void)upper_facet_normal_src;
-    GRASPKIT_DEMAND(false && "origin_query: facet heap exhausted");
+    if (stop == OriginQueryStop::kStalled) lower = stuck;  // heap exhausted
+    res.stop = stop;
+    res.num_simplices = engine_.num_alive();
+    res.num_facets_created = engine_.created();
+    const bool inside_partial = lower > 0;
+    res.margin_lower =
+        inside_partial ? static_cast<Scalar>(lower) : -std::numeric_limits<Scalar>::infinity();
+    res.margin_upper = static_cast<Scalar>(upper_);
+    for (int i = 0; i < d; ++i) res.normal(i) = static_cast<Scalar>(upper_n_[i]);
+    if (stop == OriginQueryStop::kEarlyExit) {
+      res.early_exit = true;
+      if (inside_partial) {
+        res.status = lower > tol ? OriginStatus::kInside : OriginStatus::kBoundary;
+      } else {
+        res.status = upper_ < -tol   ? OriginStatus::kOutside
+                     : upper_ <= tol ? OriginStatus::kBoundary
+                                     : OriginStatus::kUndecided;  // margin <= threshold only
+      }
+      return res;
+    }
+    if (inside_partial) {
+      const Real acc = std::max(tol, rel_acc * std::abs(upper_));
+      res.exact = upper_ - lower <= acc;
+      if (res.exact || lower > tol) {
+        res.status = lower > tol ? OriginStatus::kInside : OriginStatus::kBoundary;
+      } else {
+        res.status = upper_ <= tol ? OriginStatus::kBoundary : OriginStatus::kUndecided;
+      }
+      return res;
+    }
+    // The origin is not inside the partial hull (its bound is unknown).
+    if (confirmed) {
+      // The confirmed facet supports every point: a facet of the hull, offset confirmed_value.
+      res.margin_upper = static_cast<Scalar>(confirmed_value);
+      for (int i = 0; i < d; ++i) res.normal(i) = static_cast<Scalar>(confirmed_n_[i]);
+      if (confirmed_value < -tol) {
+        res.status = OriginStatus::kOutside;
+      } else {
+        res.status = OriginStatus::kBoundary;
+        if (lower > -tol) {
+          const Real lo = std::min(lower, confirmed_value);
+          res.margin_lower = static_cast<Scalar>(lo);
+          res.exact = confirmed_value - lo <= std::max(tol, rel_acc * std::abs(confirmed_value));
+        }
+      }
+      return res;
+    }
+    // Stopped without a confirmed facet: a support value below 0 still separates the origin.
+    res.status = upper_ < -tol ? OriginStatus::kOutside : OriginStatus::kUndecided;
     return res;
   }
 
-  int count_alive() const {
-    int c = 0;
-    for (int f = 0; f < engine_.facet_capacity(); ++f) c += engine_.alive(f) ? 1 : 0;
-    return c;
-  }
-
-  /// Refits the plane of a confirmed facet over all points within tol of it (best-conditioned
-  /// d-subset, long-double QR) and returns the support value in the refit normal.
-  Real refit(int f, Real tol, Real* out) {
-    const int d = engine_.dim();
-    const int n = engine_.num_points();
-    on_.clear();
-    for (int j = 0; j < n; ++j)
-      if (std::abs(engine_.distance(f, engine_.point(j))) <= tol) on_.push_back(j);
-    const Real* nf = engine_.fnormal(f);
-    const int m = static_cast<int>(on_.size());
-    LD nrm[detail::kHullMaxDim];
-    for (int i = 0; i < d; ++i) nrm[i] = nf[i];
-    if (m >= d) {
-      // greedy max-volume subset
-      res_.resize(static_cast<std::size_t>(m) * d);
-      const Real* x0 = engine_.point(on_[0]);
-      for (int t = 0; t < m; ++t) {
-        const Real* x = engine_.point(on_[t]);
-        for (int i = 0; i < d; ++i) res_[static_cast<std::size_t>(t) * d + i] = x[i] - x0[i];
-      }
-      int sub[detail::kHullMaxDim];
-      sub[0] = on_[0];
-      bool ok = true;
-      for (int k = 1; k < d && ok; ++k) {
-        int bi = 1;
-        Real b2 = -1;
-        for (int t = 1; t < m; ++t) {
-          Real n2 = 0;
-          for (int i = 0; i < d; ++i)
-            n2 += res_[static_cast<std::size_t>(t) * d + i] *
-                  res_[static_cast<std::size_t>(t) * d + i];
-          if (n2 > b2) {
-            b2 = n2;
-            bi = t;
-          }
-        }
-        if (!(b2 > 0)) {
-          ok = false;
-          break;
-        }
-        sub[k] = on_[bi];
-        Real e[detail::kHullMaxDim];
-        const Real inv = 1 / std::sqrt(b2);
-        for (int i = 0; i < d; ++i) e[i] = res_[static_cast<std::size_t>(bi) * d + i] * inv;
-        for (int t = 1; t < m; ++t) {
-          Real sd = 0;
-          for (int i = 0; i < d; ++i) sd += e[i] * res_[static_cast<std::size_t>(t) * d + i];
-          for (int i = 0; i < d; ++i) res_[static_cast<std::size_t>(t) * d + i] -= sd * e[i];
-        }
-      }
-      if (ok) {
-        LD a[detail::kHullMaxDim * detail::kHullMaxDim];
-        const Real* y0 = engine_.point(sub[0]);
-        for (int k = 1; k < d; ++k) {
-          const Real* yk = engine_.point(sub[k]);
-          for (int i = 0; i < d; ++i)
-            a[(k - 1) * d + i] = static_cast<LD>(yk[i]) - static_cast<LD>(y0[i]);
-        }
-        LD cand[detail::kHullMaxDim];
-        detail::householder_null_vector(a, d, cand);
-        LD dot = 0;
-        for (int i = 0; i < d; ++i) dot += cand[i] * static_cast<LD>(nf[i]);
-        if (dot < 0)
-          for (int i = 0; i < d; ++i) cand[i] = -cand[i];
-        for (int i = 0; i < d; ++i) nrm[i] = cand[i];
-      }
-    }
-    LD s = -std::numeric_limits<LD>::infinity();
-    for (int j = 0; j < n; ++j) {
-      const Real* x = engine_.point(j);
-      LD v = 0;
-      for (int i = 0; i < d; ++i) v += nrm[i] * static_cast<LD>(x[i]);
-      s = std::max(s, v);
-    }
-    for (int i = 0; i < d; ++i) out[i] = static_cast<Real>(nrm[i]);
-    return static_cast<Real>(s);
-  }
-
-  detail::QuickhullEngine<Dim> engine_;
-  std::vector<Entry> heap_;
-  std::vector<int> on_;
-  std::vector<Real> res_;
+  Engine engine_;
+  Real upper_ = 0;
+  Real upper_n_[kMax] = {};
+  Real confirmed_n_[kMax] = {};
 };
 
 /// Classifies the origin against conv(points) (Dim × N, one point per column) and bounds or
 /// computes the signed margin ε = min_f b_f of the full hull without building all of it.
-/// @return status, margin bounds (equal and `exact` when the nearest facet was confirmed).
+/// @return status, margin bounds (meeting, `exact`, when the nearest facet was confirmed), and
+///         why the query stopped.
 /// @throws std::invalid_argument if points.rows() != Dim (outside 2..8 for Eigen::Dynamic), if
 ///         a coordinate is NaN or infinite, or if an option is negative / not finite.
 template <typename Scalar, int Dim, typename Derived>

@@ -70,6 +70,11 @@ namespace detail {
 /// Largest supported wrench dimension of the quality measures.
 inline constexpr int kQualityMaxDim = 6;
 
+/// Relative accuracy asked of the origin query on the fast path: its ε is accepted as exact
+/// when its bounds agree to 1e-11 relative (or to its distance tolerance), well inside the
+/// 1e-9 agreement with the full hull that the tests demand.
+inline constexpr double kQueryAccuracy = 1e-11;
+
 template <typename Derived>
 void check_wrench_matrix(const Eigen::MatrixBase<Derived>& W, const char* fn) {
   require(W.rows() >= 2 && W.rows() <= kQualityMaxDim, fn,
@@ -121,7 +126,6 @@ class QualityEvaluator {
 
   FerrariCannyResult<double> evaluate(const Mat& W, double relative_tolerance,
                                       QualityAlgorithm algorithm, bool verdict_only) {
-    (void)verdict_only;
     FerrariCannyResult<double> r;
     const Eigen::Index d = W.rows();
     const Eigen::Index n = W.cols();
@@ -137,6 +141,39 @@ class QualityEvaluator {
       r.signed_margin = -r.distance_outside;
       return r;
     }
+    // Fast path (kAuto, kExpansion): the expanding-polytope origin query (Zheng 2013). It always
+    // terminates; when it cannot prove its answer (stalled on near-degenerate input, budget) the
+    // full hull below decides, checked against the query's bounds.
+    OriginQueryResult<double> q;
+    bool have_query = false;
+    if (!full) {
+      OriginQueryOptions<double> oq;
+      oq.relative_accuracy = kQueryAccuracy;
+      if (verdict_only) {
+        oq.early_exit = true;
+        oq.threshold = tol;
+      }
+      q = origin_query_.query(W, oq);
+      have_query = q.status != OriginStatus::kLowerDimensional;
+      if (have_query && q.margin_lower > tol && (verdict_only || q.exact)) {
+        // A ball of radius ε > t inside conv(W): every singular value of the centred W exceeds
+        // t, so the rank test cannot fail (see QualityOptions) and is skipped.
+        r.status = QualityStatus::kForceClosure;
+        r.force_closure = true;
+        r.epsilon = verdict_only ? q.margin_lower : q.margin_upper;  // verdict: a lower bound
+        r.signed_margin = r.epsilon;
+        r.affine_rank = static_cast<int>(d);
+        return r;
+      }
+      if (verdict_only && have_query && q.margin_upper <= tol) {
+        // Not force closure: ε ≤ h(u) ≤ t for the query's direction u.
+        r.status = q.margin_upper < -tol ? QualityStatus::kOriginOutside
+                                         : QualityStatus::kOriginOnBoundary;
+        r.signed_margin = q.margin_upper;
+        r.affine_rank = static_cast<int>(d);
+        return r;
+      }
+    }
     r.affine_rank = affine_rank<Dim>(W, tol);
     if (r.affine_rank < d) {
       r.status = QualityStatus::kLowerDimensional;
@@ -146,57 +183,16 @@ class QualityEvaluator {
     }
     if (!full) {
       // Wolfe's minimum-norm point decides "outside" without any hull.
-      const auto mnp = min_norm_point(W);
-      r.distance_outside = mnp.distance;
+      r.distance_outside = min_norm_point(W).distance;
       if (r.distance_outside > tol) {
         r.status = QualityStatus::kOriginOutside;
         r.signed_margin = -r.distance_outside;
         return r;
       }
-      // Verdict only: Wolfe's final corral is a simplex of Dim + 1 wrenches around the origin;
-      // if the origin is inside it by more than the tolerance it is inside conv(W) as well.
-      if (verdict_only && static_cast<Eigen::Index>(mnp.support.size()) == d + 1) {
-        const double m = simplex_margin(W, mnp.support);
-        // Certificate threshold ≥ 1e-7·extent: far above the round-off of the 7 × 7 inverse.
-        if (m > std::max(tol, 1e-7 * scale)) {
-          r.status = QualityStatus::kForceClosure;
-          r.force_closure = true;
-          r.epsilon = m;  // a lower bound of ε (is_force_closure reports only the verdict)
-          r.signed_margin = m;
-          r.distance_outside = 0;
-          return r;
-        }
-      }
-    }
-    if (algorithm == QualityAlgorithm::kExpansion) {
-      // Expanding-polytope origin query (Zheng 2013): builds only the part of the hull near the
-      // origin. For a verdict it stops as soon as its bounds decide margin > tol or ≤ tol.
-      // Opt-in only (not used by kAuto): on some near-degenerate inputs (float-rounded grasp
-      // sets) the current geometry/origin_query.hpp does not terminate.
-      OriginQueryOptions<double> oq_options;
-      oq_options.early_exit = verdict_only;
-      oq_options.threshold = tol;
-      const auto q = origin_query_.query(W, oq_options);
-      if (q.status == OriginStatus::kLowerDimensional) {
-        r.status = QualityStatus::kLowerDimensional;
-        r.affine_rank = std::min(r.affine_rank, q.affine_rank);
-        r.signed_margin = -r.distance_outside;
-        return r;
-      }
-      const bool decided_inside = q.margin_lower > tol;
-      const bool decided_not_inside = q.margin_upper <= tol;
-      if ((q.exact || verdict_only) && (decided_inside || decided_not_inside)) {
-        if (decided_inside) {
-          r.status = QualityStatus::kForceClosure;
-          r.force_closure = true;
-          r.epsilon = q.margin_lower;  // exact ε, or (verdict only) a lower bound
-          r.signed_margin = r.epsilon;
-          r.distance_outside = 0;
-        } else {
-          // The min-norm distance is ≤ tol here and min_f b_f ≥ −distance: on the boundary.
-          r.status = QualityStatus::kOriginOnBoundary;
-          r.signed_margin = q.exact ? q.margin_lower : std::min(q.margin_upper, tol);
-        }
+      if (have_query && q.exact && q.margin_upper <= tol) {
+        // The min-norm distance is ≤ t and the exact margin ≤ t: on the boundary.
+        r.status = QualityStatus::kOriginOnBoundary;
+        r.signed_margin = std::max(q.margin(), -tol);
         return r;
       }
     }
@@ -212,7 +208,16 @@ class QualityEvaluator {
     }
     r.num_facets = hull.num_facets();
     r.algorithm = QualityAlgorithm::kFullHull;
-    const double margin = hull.min_offset();
+    double margin = hull.min_offset();
+    if (have_query && q.margin_lower > tol &&
+        !(margin >= q.margin_lower && margin <= q.margin_upper)) {
+      // The query proved the origin inside with ε ∈ [margin_lower, margin_upper] (bounds that
+      // hold whatever the accuracy of its facet planes, see origin_query.hpp): a hull value
+      // outside that interval is a hull failure on near-degenerate input (known hull bug B5).
+      // The query's estimate (a support value, the upper bound) replaces it.
+      margin = q.margin_upper;
+      r.algorithm = QualityAlgorithm::kExpansion;
+    }
     r.signed_margin = margin;
     if (margin > tol) {
       r.status = QualityStatus::kForceClosure;
@@ -265,28 +270,6 @@ class QualityEvaluator {
       if (hull_trustworthy(permuted_)) break;
     }
     return workspace_.hull();
-  }
-
-  /// Distance from the origin to the boundary of the simplex spanned by the columns `idx`
-  /// (Dim + 1 of them), negative if outside: min_i λ_i(0) / ‖∇λ_i‖ with the barycentric
-  /// coordinates λ = A⁻¹ [x; 1], A = [v_0 … v_d; 1 … 1]. −inf for a singular simplex.
-  static double simplex_margin(const Mat& W, const std::vector<int>& idx) {
-    const Eigen::Index d = W.rows();
-    Eigen::MatrixXd A(d + 1, d + 1);
-    for (Eigen::Index k = 0; k <= d; ++k) {
-      A.col(k).head(d) = W.col(idx[static_cast<std::size_t>(k)]);
-      A(d, k) = 1;
-    }
-    Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
-    if (lu.rank() < d + 1) return -std::numeric_limits<double>::infinity();
-    const Eigen::MatrixXd inv = lu.inverse();
-    double m = std::numeric_limits<double>::infinity();
-    for (Eigen::Index i = 0; i <= d; ++i) {
-      const double g = inv.row(i).head(d).norm();
-      if (!(g > 0)) return -std::numeric_limits<double>::infinity();
-      m = std::min(m, inv(i, d) / g);
-    }
-    return m;
   }
 
   static void set_outside_distance(const Mat& W, FerrariCannyResult<double>& r) {

@@ -10,16 +10,18 @@ namespace graspkit {
 
 /// Which algorithm evaluates the origin against the grasp wrench space (GWS).
 enum class QualityAlgorithm {
-  /// Pick the fastest exact path: rank test, then Wolfe's minimum-norm point (decides "origin
-  /// outside" without a hull), then the partial-hull expansion query when available, otherwise
-  /// the full hull.
+  /// The fastest exact path (default): the expanding-polytope origin query of
+  /// geometry/origin_query.hpp (Zheng 2013) builds only the part of the hull near the origin and
+  /// proves ε (or, for `is_force_closure`, the verdict) with matching lower and upper bounds. If
+  /// the grasp is not force closure: rank test, then Wolfe's minimum-norm point (an origin
+  /// outside by more than the tolerance is decided without a hull). Only when the query cannot
+  /// prove its answer (it always terminates, but may stop early on near-degenerate input) is the
+  /// full hull built — and its ε is then kept within the query's proven bounds.
   kAuto,
   /// Always build the full convex hull (Quickhull) and read ε = min facet offset; also reports
   /// `num_facets` and the exact min facet offset when the origin is outside.
   kFullHull,
-  /// Never build the full hull when it can be avoided: rank test, minimum-norm point, and the
-  /// expanding-polytope origin query (Zheng 2013 style); falls back to the full hull when that
-  /// query is unavailable.
+  /// The same path as kAuto (kept as an explicit name for the origin-query path).
   kExpansion
 };
 

@@ -1,0 +1,506 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "graspkit/geometry/detail/hull_linalg.hpp"
+
+// The incremental simplicial hull behind origin_query(): a Quickhull-style insertion engine
+// (Barber, Dobkin & Huhdanpaa 1996) specialised for the expanding-polytope query of Zheng 2013.
+// Differences from the general engine (quickhull_engine.hpp):
+//  * no outside sets: the caller picks the point to insert (a support point);
+//  * every facet keeps its vertices sorted, so a new facet is a merge, not a sort;
+//  * facets are one array of structs (plane, vertices and neighbours side by side);
+//  * a facet's offset b is min_i nᵀv_i over its vertices, which makes every offset a
+//    rigorous lower bound of |y| for the points y of the facet's simplex (see origin_query.hpp);
+//  * a budget on the facets created, so an insertion never runs away;
+//  * facet ids are reused, each allocation gets a new serial number (for lazy heaps).
+// The robustness rules are those of the general engine: thick facets (visible AND coplanar
+// facets are replaced), the new facets' horizon must be a closed manifold and must not fold
+// over a kept facet, otherwise the insertion is retried with other thresholds or refused.
+
+namespace graspkit {
+namespace detail {
+
+/// Outcome of OriginQueryEngine::insert().
+enum class OqInsert {
+  kOk,          ///< point added, new_facets() lists the cone
+  kDegenerate,  ///< every threshold gave a non-manifold or folded horizon; hull unchanged
+  kBudget       ///< the facet budget would be exceeded; hull unchanged
+};
+
+template <int Dim>
+class OriginQueryEngine {
+ public:
+  using Real = double;
+  /// Storage per facet (the run-time dimension is at most this).
+  static constexpr int kS = Dim == Eigen::Dynamic ? kHullMaxDim : Dim;
+
+  struct Facet {
+    Real n[kS];  // unit outward normal
+    Real b;      // min over the vertices of nᵀv
+    Real vd;     // scratch: distance of the point being inserted
+    int v[kS];   // vertex indices, ascending
+    int nb[kS];  // nb[k]: the facet across the ridge opposite v[k]
+    unsigned serial;
+    unsigned stamp;
+    unsigned char alive;
+    unsigned char del;
+  };
+
+  int dim() const { return Dim == Eigen::Dynamic ? d_ : Dim; }
+  int num_points() const { return n_; }
+  const Real* point(int j) const { return pts_.data() + static_cast<std::ptrdiff_t>(j) * dim(); }
+  Real max_abs() const { return maxabs_; }
+  Real radius() const { return radius_; }
+
+  /// Copies the d × n points into the engine (as doubles) and measures their extent.
+  template <typename Derived>
+  void load(const Eigen::MatrixBase<Derived>& points) {
+    d_ = static_cast<int>(points.rows());
+    n_ = static_cast<int>(points.cols());
+    const int d = dim();
+    pts_.resize(static_cast<std::size_t>(d) * static_cast<std::size_t>(n_));
+    for (int j = 0; j < n_; ++j)
+      for (int i = 0; i < d; ++i)
+        pts_[static_cast<std::size_t>(j) * d + i] = static_cast<Real>(points(i, j));
+    Real ma = 0, r2 = 0;
+    for (int i = 0; i < d; ++i) {
+      Real lo = 0, hi = 0;
+      for (int j = 0; j < n_; ++j) {
+        const Real x = pts_[static_cast<std::size_t>(j) * d + i];
+        if (j == 0 || x < lo) lo = x;
+        if (j == 0 || x > hi) hi = x;
+      }
+      ma = std::max(ma, std::max(std::abs(lo), std::abs(hi)));
+      r2 += 0.25 * (hi - lo) * (hi - lo);
+    }
+    maxabs_ = ma;
+    radius_ = std::sqrt(r2);
+
+    used_.assign(static_cast<std::size_t>(n_), 0);
+  }
+
+  /// Affine rank by greedy pivoting (hull_linalg.hpp); pivots() gives rank + 1 point indices.
+  int compute_rank(Real tol) {
+    Real basis[kHullMaxDim * kHullMaxDim];
+    return greedy_affine_pivots(pts_.data(), dim(), n_, tol, pivots_, basis);
+  }
+  const int* pivots() const { return pivots_; }
+
+  /// Starts the hull as the simplex of the d + 1 given points (affinely independent).
+  /// `max_created` bounds the facets created by all later insertions.
+  void init_simplex(const int* simplex, Real tol, long max_created) {
+    const int d = dim();
+    tol_ = tol;
+    rotate_tol_ = std::min(tol / 16, Real(16) * d * std::numeric_limits<Real>::epsilon() * maxabs_);
+    max_created_ = max_created;
+    created_ = 0;
+    f_.clear();
+    queue_.clear();
+    free_.clear();
+    if (f_.capacity() < 512) {  // one allocation instead of a doubling sequence
+      f_.reserve(512);
+      queue_.reserve(512);
+    }
+    const int bits = d > 2 ? std::min(32, 64 / (d - 2)) : 32;
+    exact_keys_ = d > 2 && static_cast<long long>(n_) < (1LL << bits) - 1;
+    key_bits_ = bits;
+    std::fill(used_.begin(), used_.end(), static_cast<unsigned char>(0));
+    for (int i = 0; i < d; ++i) {
+      Real s = 0;
+      for (int k = 0; k <= d; ++k) s += point(simplex[k])[i];
+      interior_[i] = s / static_cast<Real>(d + 1);
+    }
+    for (int k = 0; k <= d; ++k) used_[static_cast<std::size_t>(simplex[k])] = 1;
+    // Facet k omits simplex[k]; across vertex simplex[j] lies facet j.
+    for (int k = 0; k <= d; ++k) {
+      const int f = alloc();
+      Facet& F = f_[static_cast<std::size_t>(f)];
+      int c = 0;
+      int owner[kS + 1];
+      for (int j = 0; j <= d; ++j) {
+        if (j == k) continue;
+        F.v[c] = simplex[j];
+        owner[c] = j;
+        ++c;
+      }
+      // sort the vertices, carrying the neighbour ids along
+      for (int a = 1; a < d; ++a)
+        for (int b = a; b > 0 && F.v[b - 1] > F.v[b]; --b) {
+          std::swap(F.v[b - 1], F.v[b]);
+          std::swap(owner[b - 1], owner[b]);
+        }
+      for (int a = 0; a < d; ++a) F.nb[a] = owner[a];
+      plane_qr(f);
+      queue_[static_cast<std::size_t>(f)] = F.b;
+    }
+  }
+
+  // ---- access ----
+  int capacity() const { return static_cast<int>(f_.size()); }
+  const Facet& facet(int f) const { return f_[static_cast<std::size_t>(f)]; }
+  bool alive(int f) const { return f_[static_cast<std::size_t>(f)].alive != 0; }
+  bool used(int j) const { return used_[static_cast<std::size_t>(j)] != 0; }
+  long created() const { return created_; }
+  const std::vector<int>& new_facets() const { return newf_; }
+  /// Offsets of the queued facets, indexed by facet id: b for alive facets not yet taken by
+  /// take(), +inf otherwise (contiguous, for a fast minimum scan).
+  const std::vector<Real>& queue() const { return queue_; }
+  /// Removes facet f from queue() (it stays in the hull).
+  void take(int f) { queue_[static_cast<std::size_t>(f)] = std::numeric_limits<Real>::infinity(); }
+  /// The queued facet with the smallest offset (-1 when none) and the second smallest offset.
+  int nearest(Real* second) const {
+    const Real inf = std::numeric_limits<Real>::infinity();
+    Real m1 = inf, m2 = inf;
+    int arg = -1;
+    const Real* q = queue_.data();
+    const int cap = static_cast<int>(queue_.size());
+    for (int f = 0; f < cap; ++f) {
+      const Real x = q[f];
+      if (x < m2) {
+        if (x < m1) {
+          m2 = m1;
+          m1 = x;
+          arg = f;
+        } else {
+          m2 = x;
+        }
+      }
+    }
+    *second = m2;
+    return arg;
+  }
+  int num_alive() const { return static_cast<int>(f_.size() - free_.size()); }
+  Real distance(int f, const Real* x) const {
+    const Facet& F = f_[static_cast<std::size_t>(f)];
+    const int d = dim();
+    Real s = -F.b;
+    for (int i = 0; i < d; ++i) s += F.n[i] * x[i];
+    return s;
+  }
+
+  /// Adds point p, which lies beyond facet f0. Coplanar facets are replaced first (threshold
+  /// −tol); on a degenerate horizon larger coplanar neighbourhoods, then visible-only sets.
+  OqInsert insert(int p, int f0) {
+    const Real thresholds[5] = {-tol_, -8 * tol_, -64 * tol_, Real(0), tol_};
+    for (const Real t : thresholds) {
+      const OqInsert r = add_point(p, f0, t);
+      if (r != OqInsert::kDegenerate) {
+        if (r == OqInsert::kOk) used_[static_cast<std::size_t>(p)] = 1;
+        return r;
+      }
+    }
+    return OqInsert::kDegenerate;
+  }
+
+ private:
+  struct Horizon {
+    int facet;  // deleted facet
+    int slot;   // its slot across the horizon ridge
+    int kept;   // kept neighbour
+    int kslot;  // the kept facet's slot that points to `facet`
+  };
+  struct Slot {
+    std::uint64_t tag;  // key + 1, 0 = empty
+    int ref;            // facet * 8 + slot, bitwise-negated once matched
+  };
+
+  int alloc() {
+    int f;
+    if (!free_.empty()) {
+      f = free_.back();
+      free_.pop_back();
+    } else {
+      f = static_cast<int>(f_.size());
+      f_.emplace_back();
+      f_.back().stamp = 0;
+      queue_.push_back(std::numeric_limits<Real>::infinity());
+    }
+    Facet& F = f_[static_cast<std::size_t>(f)];
+    F.alive = 1;
+    F.del = 0;
+    F.serial = ++serial_;
+    return f;
+  }
+  void release(int f) {
+    f_[static_cast<std::size_t>(f)].alive = 0;
+    queue_[static_cast<std::size_t>(f)] = std::numeric_limits<Real>::infinity();
+    free_.push_back(f);
+  }
+
+  /// Sets b = min_i nᵀv_i and returns max_i nᵀv_i − b (the vertices' spread about the plane).
+  Real set_offset(Facet& F) const {
+    const int d = dim();
+    Real lo = 0, hi = 0;
+    for (int k = 0; k < d; ++k) {
+      const Real* x = point(F.v[k]);
+      Real s = 0;
+      for (int i = 0; i < d; ++i) s += F.n[i] * x[i];
+      if (k == 0 || s < lo) lo = s;
+      if (k == 0 || s > hi) hi = s;
+    }
+    F.b = lo;
+    return hi - lo;
+  }
+
+  /// Plane through the facet's vertices by Householder QR, oriented away from the interior.
+  void plane_qr(int f) {
+    Facet& F = f_[static_cast<std::size_t>(f)];
+    const int d = dim();
+    const Real* x0 = point(F.v[0]);
+    Real a[kHullMaxDim * kHullMaxDim];
+    for (int k = 1; k < d; ++k) {
+      const Real* xk = point(F.v[k]);
+      for (int i = 0; i < d; ++i) a[(k - 1) * d + i] = xk[i] - x0[i];
+    }
+    householder_null_vector(a, d, F.n);
+    Real side = 0;
+    for (int i = 0; i < d; ++i) side += F.n[i] * (interior_[i] - x0[i]);
+    if (side > 0)
+      for (int i = 0; i < d; ++i) F.n[i] = -F.n[i];
+    set_offset(F);
+  }
+
+  /// Plane of the new facet `nf` = horizon ridge + p by rotating about the ridge: the ridge's
+  /// normal space is span(n_kept, n_deleted) and n ∝ dist_deleted·n_kept − dist_kept·n_deleted
+  /// is orthogonal to p − r for every ridge point r (O(d) instead of a QR). Accepted when every
+  /// vertex lies within rotate_tol_ of the plane and the interior is below it.
+  bool plane_rotate(int nf, const Facet& kept, const Facet& deleted) {
+    Facet& F = f_[static_cast<std::size_t>(nf)];
+    const int d = dim();
+    const Real a = deleted.vd, c = -kept.vd;
+    Real nn = 0;
+    for (int i = 0; i < d; ++i) {
+      F.n[i] = a * kept.n[i] + c * deleted.n[i];
+      nn += F.n[i] * F.n[i];
+    }
+    if (!(nn > 0)) return false;
+    const Real inv = 1 / std::sqrt(nn);
+    for (int i = 0; i < d; ++i) F.n[i] *= inv;
+    if (!(set_offset(F) <= rotate_tol_)) return false;
+    Real side = -F.b;
+    for (int i = 0; i < d; ++i) side += F.n[i] * interior_[i];
+    return side < 0;
+  }
+
+  static std::uint64_t vertex_hash(int v) {
+    std::uint64_t x = static_cast<std::uint64_t>(v) + 0x9e3779b97f4a7c15ULL;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+    return x ^ (x >> 31);
+  }
+  bool ridge_equal(int f, int k, int g, int l) const {
+    const int d = dim();
+    const int* a = f_[static_cast<std::size_t>(f)].v;
+    const int* b = f_[static_cast<std::size_t>(g)].v;
+    int i = 0, j = 0;
+    while (true) {
+      if (i == k) ++i;
+      if (j == l) ++j;
+      if (i >= d || j >= d) return i >= d && j >= d;
+      if (a[i] != b[j]) return false;
+      ++i;
+      ++j;
+    }
+  }
+
+  /// Links the new facets' ridges through p; false if the cone's boundary is not a closed
+  /// manifold (a ridge in 1 or in 3+ new facets). A ridge through p is identified by its other
+  /// d − 2 vertices: packed exactly into 64 bits when the point indices fit (exact_keys_),
+  /// otherwise hashed and compared vertex by vertex.
+  bool match_new_facets(int p) {
+    const int d = dim();
+    const std::size_t entries = newf_.size() * static_cast<std::size_t>(d - 1);
+    int log2 = 6;
+    while ((std::size_t{1} << log2) < entries + entries / 2) ++log2;
+    const std::size_t size = std::size_t{1} << log2;
+    if (table_.size() < size) table_.assign(size, Slot{0, 0});
+    const std::size_t mask = size - 1;
+    const int shift = 64 - log2;
+    touched_.clear();
+    std::size_t open = 0;
+    bool ok = true;
+    for (const int f : newf_) {
+      Facet& F = f_[static_cast<std::size_t>(f)];
+      int w[kS];  // the vertices other than p, ascending
+      int slot_of[kS];
+      int m = 0;
+      for (int k = 0; k < d; ++k)
+        if (F.v[k] != p) {
+          w[m] = F.v[k];
+          slot_of[m] = k;
+          ++m;
+        }
+      std::uint64_t vh[kS];
+      std::uint64_t total = 0;
+      if (!exact_keys_) {
+        for (int t = 0; t < m; ++t) {
+          vh[t] = vertex_hash(w[t]);
+          total += vh[t];
+        }
+      }
+      for (int t = 0; t < m && ok; ++t) {
+        std::uint64_t key;
+        if (exact_keys_) {
+          key = 0;
+          for (int u = 0; u < m; ++u)
+            if (u != t) key = (key << key_bits_) | static_cast<std::uint64_t>(w[u]);
+        } else {
+          key = total - vh[t];
+        }
+        const std::uint64_t tag = key + 1;  // 0 marks an empty slot
+        const int k = slot_of[t];
+        std::size_t h = static_cast<std::size_t>((key * 0x9e3779b97f4a7c15ULL) >> shift) & mask;
+        while (true) {
+          Slot& s = table_[h];
+          if (s.tag == 0) {
+            s.tag = tag;
+            s.ref = f * 8 + k;
+            touched_.push_back(h);
+            ++open;
+            break;
+          }
+          if (s.tag == tag) {
+            const int ref = s.ref < 0 ? ~s.ref : s.ref;
+            const int g = ref >> 3, l = ref & 7;
+            if (exact_keys_ || ridge_equal(f, k, g, l)) {
+              if (s.ref < 0) {
+                ok = false;  // a third facet on one ridge
+                break;
+              }
+              s.ref = ~s.ref;
+              F.nb[k] = g;
+              f_[static_cast<std::size_t>(g)].nb[l] = f;
+              --open;
+              break;
+            }
+          }
+          h = (h + 1) & mask;
+        }
+      }
+      if (!ok) break;
+    }
+    for (const std::size_t h : touched_) table_[h].tag = 0;
+    return ok && open == 0;
+  }
+
+  /// One insertion attempt: facets connected to f0 whose distance to p exceeds `threshold`
+  /// are replaced by the cone from p over their horizon.
+  OqInsert add_point(int p, int f0, Real threshold) {
+    const int d = dim();
+    const Real* x = point(p);
+    ++stamp_;
+    if (stamp_ == 0) {
+      for (Facet& F : f_) F.stamp = 0;
+      stamp_ = 1;
+    }
+    visible_.clear();
+    horizon_.clear();
+    {
+      Facet& F0 = f_[static_cast<std::size_t>(f0)];
+      F0.stamp = stamp_;
+      F0.del = 1;
+      F0.vd = distance(f0, x);
+      visible_.push_back(f0);
+    }
+    for (std::size_t i = 0; i < visible_.size(); ++i) {
+      const int f = visible_[i];
+      for (int k = 0; k < d; ++k) {
+        const int g = f_[static_cast<std::size_t>(f)].nb[k];
+        Facet& G = f_[static_cast<std::size_t>(g)];
+        if (G.stamp != stamp_) {
+          G.stamp = stamp_;
+          G.vd = distance(g, x);
+          G.del = G.vd > threshold ? 1 : 0;
+          if (G.del) visible_.push_back(g);
+        }
+        if (!G.del) horizon_.push_back(Horizon{f, k, g, -1});
+      }
+    }
+    if (created_ + static_cast<long>(horizon_.size()) > max_created_) return OqInsert::kBudget;
+    // The cone: new facet = ridge (deleted facet minus its horizon slot) + p, kept sorted.
+    newf_.clear();
+    bool ok = true;
+    for (Horizon& h : horizon_) {
+      const int nf = alloc();
+      newf_.push_back(nf);
+      Facet& N = f_[static_cast<std::size_t>(nf)];
+      const Facet& D = f_[static_cast<std::size_t>(h.facet)];
+      const Facet& K = f_[static_cast<std::size_t>(h.kept)];
+      int ridge[kS];  // D's vertices without the horizon slot (d − 1 of them, ascending)
+      int m = 0;
+      for (int k = 0; k < d; ++k)
+        if (k != h.slot) ridge[m++] = D.v[k];
+      int pos = 0;
+      while (pos < m && ridge[pos] < p) ++pos;
+      for (int t = 0; t < pos; ++t) {
+        N.v[t] = ridge[t];
+        N.nb[t] = -1;
+      }
+      N.v[pos] = p;
+      N.nb[pos] = h.kept;
+      for (int t = pos; t < m; ++t) {
+        N.v[t + 1] = ridge[t];
+        N.nb[t + 1] = -1;
+      }
+      if (d <= 2 || !plane_rotate(nf, K, D)) plane_qr(nf);
+      // fold check: the kept facet's vertex opposite the horizon ridge must not lie above the
+      // new facet (a flipped facet would cover part of the surface twice)
+      for (int k = 0; k < d; ++k)
+        if (K.nb[k] == h.facet) {
+          h.kslot = k;
+          break;
+        }
+      if (h.kslot < 0 || distance(nf, point(K.v[h.kslot])) > tol_) ok = false;
+    }
+    if (ok) ok = match_new_facets(p);
+    if (!ok) {
+      for (const int nf : newf_) release(nf);
+      newf_.clear();
+      for (const int f : visible_) f_[static_cast<std::size_t>(f)].del = 0;
+      return OqInsert::kDegenerate;
+    }
+    for (std::size_t i = 0; i < horizon_.size(); ++i) {
+      const Horizon& h = horizon_[i];
+      f_[static_cast<std::size_t>(h.kept)].nb[h.kslot] = newf_[i];
+    }
+    for (const int f : visible_) release(f);
+    for (const int nf : newf_)
+      queue_[static_cast<std::size_t>(nf)] = f_[static_cast<std::size_t>(nf)].b;
+    created_ += static_cast<long>(newf_.size());
+    return OqInsert::kOk;
+  }
+
+  int d_ = Dim == Eigen::Dynamic ? 0 : Dim;
+  int n_ = 0;
+  Real maxabs_ = 0;
+  Real radius_ = 0;
+  Real tol_ = 0;
+  Real rotate_tol_ = 0;
+  long max_created_ = 0;
+  long created_ = 0;
+  unsigned serial_ = 0;
+  unsigned stamp_ = 0;
+  int pivots_[kHullMaxDim + 1] = {};
+  Real interior_[kHullMaxDim] = {};
+  std::vector<Real> pts_;
+  std::vector<unsigned char> used_;
+  std::vector<Facet> f_;
+  std::vector<int> free_;
+  std::vector<int> visible_, newf_;
+  std::vector<Horizon> horizon_;
+  std::vector<Real> queue_;
+  std::vector<Slot> table_;
+  std::vector<std::size_t> touched_;
+  bool exact_keys_ = false;
+  int key_bits_ = 64;
+};
+
+}  // namespace detail
+}  // namespace graspkit
