@@ -1,8 +1,10 @@
 // Benchmarks of graspkit/image/{normals,antipodal,affordance}.hpp on analytic synthetic scenes
-// (tests/support/synthetic_scenes.hpp), one core. Peer: OpenCV's cv::Sobel for the gradient
-// normals (GRASPKIT_HAVE_OPENCV).
+// (tests/support/synthetic_scenes.hpp), one core. Peer: OpenCV's cv::Sobel (+ cv::boxFilter for
+// r = 3) for the gradient normals (GRASPKIT_HAVE_OPENCV), compared with the buffer-reusing
+// graspkit overloads (the siblings reuse their cv::Mat outputs too).
 //
-//   taskset -c 1 build-perf/benchmarks/image_antipodal_benchmark --benchmark_min_time=0.2
+//   taskset -c 1 build-image/benchmarks/image_antipodal_benchmark --benchmark_min_time=0.2
+//     --benchmark_repetitions=3 --benchmark_report_aggregates_only=true   (one command line)
 
 #include <benchmark/benchmark.h>
 
@@ -191,7 +193,11 @@ void BM_ContactSearchPerCandidate(benchmark::State& state) {
 }
 BENCHMARK(BM_ContactSearchPerCandidate);
 
-// Refinement of 1,000 candidates (refine_grasps, default options, background given).
+// Refinement of 1,000 candidates (refine_grasps, default options, background given). The time
+// INCLUDES the contact normals: refine_grasps computes each contact pixel's 2-D normal once per
+// call, lazily (no normal map is precomputed or passed in; the full coherent map would cost
+// several times the whole refinement, see BM_GradientNormalsReuse640x480/r:3/box:0).
+// Args: max_iterations, smoothing_radius.
 void BM_Refine1000Candidates(benchmark::State& state) {
   const Scene& s = vga();
   const auto cands = object_candidates(s, 1000);

@@ -320,6 +320,7 @@ struct AntipodalContext {
   Scalar cols, rows;    ///< image size as Scalar
   /// Every pixel index iv·stride + iu is < 2^24 (exact in float: the SSE2 march).
   bool float_index = false;
+  bool avx2 = false;  ///< the CPU has AVX2 (the float march dispatches to it)
   /// Optional per-call cache of contact normals (nullptr: computed at every contact).
   NormalCache<Scalar>* normal_cache = nullptr;
 };
@@ -439,6 +440,54 @@ template <typename Contact>
 }
 #endif
 
+#if defined(GRASPKIT_NORMALS_AVX2_DISPATCH)
+/// march_inside_sse2() with 8 samples per block and an AVX2 gather, for an integer step and
+/// length < 2^22 (then t = max(length − k·step, 0) exactly): the same samples, positions,
+/// indices and object test, so the same first object sample.
+template <typename Contact>
+__attribute__((target("avx2"))) [[nodiscard]] JawResult<float> march_inside_avx2(
+    const AntipodalContext<float>& cx, float cu, float cv, float su, float sv, float length,
+    Contact&& contact) {
+  const float step = cx.options->step;
+  const __m256 vcu = _mm256_set1_ps(cu), vcv = _mm256_set1_ps(cv);
+  const __m256 vsu = _mm256_set1_ps(su), vsv = _mm256_set1_ps(sv), half = _mm256_set1_ps(0.5f);
+  const __m256 stride = _mm256_set1_ps(static_cast<float>(cx.stride));
+  const __m256 ob = _mm256_set1_ps(cx.object_below), zero = _mm256_setzero_ps();
+  const __m256 vlength = _mm256_set1_ps(length), vstep8 = _mm256_set1_ps(8 * step);
+  __m256 vks = _mm256_mul_ps(_mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7), _mm256_set1_ps(step));
+  float t_prev = length;
+  for (;;) {
+    const __m256 vt = _mm256_max_ps(_mm256_sub_ps(vlength, vks), zero);
+    vks = _mm256_add_ps(vks, vstep8);
+    const __m256 pu = _mm256_add_ps(_mm256_add_ps(vcu, _mm256_mul_ps(vt, vsu)), half);
+    const __m256 pv = _mm256_add_ps(_mm256_add_ps(vcv, _mm256_mul_ps(vt, vsv)), half);
+    const __m256i iu = _mm256_cvttps_epi32(pu), iv = _mm256_cvttps_epi32(pv);
+    const __m256 fi = _mm256_add_ps(_mm256_mul_ps(_mm256_cvtepi32_ps(iv), stride),
+                                    _mm256_cvtepi32_ps(iu));  // exact below 2^24
+    const __m256 z = _mm256_i32gather_ps(cx.data, _mm256_cvttps_epi32(fi), 4);
+    const int hit = _mm256_movemask_ps(
+        _mm256_and_ps(_mm256_cmp_ps(z, ob, _CMP_LT_OQ), _mm256_cmp_ps(zero, z, _CMP_LT_OQ)));
+    alignas(32) float ts[8];
+    _mm256_store_ps(ts, vt);
+    if (hit != 0) {
+      const int k = __builtin_ctz(static_cast<unsigned>(hit));
+      if (k == 0 && ts[0] == length) {
+        JawResult<float> r;
+        r.outcome = JawOutcome::kStartsOnObject;
+        return r;
+      }
+      alignas(32) std::int32_t us[8], vs[8];
+      _mm256_store_si256(reinterpret_cast<__m256i*>(us), iu);
+      _mm256_store_si256(reinterpret_cast<__m256i*>(vs), iv);
+      return contact(ts[k], k > 0 ? ts[k - 1] : t_prev, Eigen::Index(us[k]), Eigen::Index(vs[k]),
+                     true);
+    }
+    if (ts[7] == 0) return JawResult<float>{};
+    t_prev = ts[7];
+  }
+}
+#endif
+
 /// Jaw with side s = ∓1 starting at c + s L d, moving toward c: its first object sample
 /// (outcome kContact, located by bisect_contacts()) or why there is none.
 template <typename Scalar>
@@ -468,7 +517,13 @@ template <typename Scalar>
       std::max(cv, ev) <= cx.rows - 1) {
 #if defined(__SSE2__)
     if constexpr (std::is_same_v<Scalar, float>) {
-      if (cx.float_index) return march_inside_sse2(cx, cu, cv, su, sv, length, contact);
+      if (cx.float_index) {
+#if defined(GRASPKIT_NORMALS_AVX2_DISPATCH)
+        if (cx.avx2 && step == std::floor(step) && length < 4194304.0f)
+          return march_inside_avx2(cx, cu, cv, su, sv, length, contact);
+#endif
+        return march_inside_sse2(cx, cu, cv, su, sv, length, contact);
+      }
     }
 #endif
     for (Scalar t = length;; t -= step) {
@@ -802,6 +857,9 @@ template <typename Scalar>
   cx.cols = static_cast<Scalar>(depth.cols());
   cx.rows = static_cast<Scalar>(depth.rows());
   cx.float_index = depth.rows() * depth.outerStride() <= (Eigen::Index(1) << 24);
+#if defined(GRASPKIT_NORMALS_AVX2_DISPATCH)
+  cx.avx2 = cpu_has_avx2();
+#endif
   return cx;
 }
 

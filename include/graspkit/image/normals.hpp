@@ -32,9 +32,10 @@
 /// estimate is Σ w_i Δz_i / Σ w_i len_i. With no missing pixel this is exactly the Sobel operator
 /// divided by 8. The 2-D normal is n = −G / |G| with G the coherent sum of the gradients g(q) over
 /// the (2r+1)² window around p (r = smoothing_radius; only valid q with g(q) · g(p) > 0, so the
-/// opposite edge of a thin object does not cancel it). At a silhouette the depth increases outward
-/// (object in front of the table), so n points from the table INTO the object: it is the inward
-/// contact normal of a jaw closing in the image plane (the project's "normals point into the
+/// opposite edge of a thin object does not cancel it; NormalOptions::window = NormalWindow::kBox
+/// sums all valid q instead: a box filter of the gradients). At a silhouette the depth increases
+/// outward (object in front of the table), so n points from the table INTO the object: it is the
+/// inward contact normal of a jaw closing in the image plane (the project's "normals point into the
 /// object" convention). It is undefined (valid = 0, n = 0) where the pixel's depth is missing or
 /// |g| ≤ min_gradient.
 ///
@@ -129,26 +130,6 @@ void check_normal_options(const NormalOptions<Scalar>& o, const char* fn) {
           "window must be NormalWindow::kCoherent or kBox, got ", static_cast<int>(o.window));
 }
 
-/// Missing-aware difference along one line through the values at −1, 0, +1 (0 is the centre):
-/// numerator z(+1) − z(−1) over 2 pixels, or a one-sided difference over 1 pixel.
-template <typename Scalar>
-[[nodiscard]] inline int line_difference(Scalar zm, Scalar z0, Scalar zp, Scalar& num) noexcept {
-  const bool m = depth_ok(zm), c = depth_ok(z0), p = depth_ok(zp);
-  if (m && p) {
-    num = zp - zm;
-    return 2;
-  }
-  if (c && p) {
-    num = zp - z0;
-    return 1;
-  }
-  if (c && m) {
-    num = z0 - zm;
-    return 1;
-  }
-  return 0;
-}
-
 /// Missing-aware Sobel gradient at pixel (u, v) (inside the image): Σ w_i num_i / Σ w_i len_i
 /// over the lines i with a difference (weights 1, 2, 1). With all 9 depths valid this is the
 /// Sobel operator / 8, evaluated in the same order as the fast path of the map (bit-identical).
@@ -158,23 +139,44 @@ template <typename Scalar>
                                      Scalar& gu, Scalar& gv) noexcept {
   const Eigen::Index w = depth.cols(), h = depth.rows();
   if (!depth_ok(depth(v, u))) return false;
-  const Scalar nan = std::numeric_limits<Scalar>::quiet_NaN();
+  // The 3 × 3 depths and their validity, each tested once (out-of-image = missing).
   Scalar z[3][3];
+  bool ok[3][3];
   for (int dv = -1; dv <= 1; ++dv) {
     for (int du = -1; du <= 1; ++du) {
       const Eigen::Index uu = u + du, vv = v + dv;
-      z[dv + 1][du + 1] = (uu >= 0 && uu < w && vv >= 0 && vv < h) ? depth(vv, uu) : nan;
+      const bool inside = uu >= 0 && uu < w && vv >= 0 && vv < h;
+      const Scalar d = inside ? depth(vv, uu) : Scalar(0);
+      z[dv + 1][du + 1] = d;
+      ok[dv + 1][du + 1] = inside && depth_ok(d);
     }
   }
+  // Missing-aware difference along one line through the values at −1, 0, +1 (0 is the centre):
+  // numerator z(+1) − z(−1) over 2 pixels, or a one-sided difference over 1 pixel, or none.
+  auto line = [](Scalar zm, bool m, Scalar z0, bool c, Scalar zp, bool p, Scalar& num) {
+    if (m && p) {
+      num = zp - zm;
+      return 2;
+    }
+    if (c && p) {
+      num = zp - z0;
+      return 1;
+    }
+    if (c && m) {
+      num = z0 - zm;
+      return 1;
+    }
+    return 0;
+  };
   constexpr int kW[3] = {1, 2, 1};
   Scalar su = 0, sv = 0, num = 0;
   int lu = 0, lv = 0;
   for (int i = 0; i < 3; ++i) {
-    if (const int len = line_difference(z[i][0], z[i][1], z[i][2], num)) {
+    if (const int len = line(z[i][0], ok[i][0], z[i][1], ok[i][1], z[i][2], ok[i][2], num)) {
       su += static_cast<Scalar>(kW[i]) * num;
       lu += kW[i] * len;
     }
-    if (const int len = line_difference(z[0][i], z[1][i], z[2][i], num)) {
+    if (const int len = line(z[0][i], ok[0][i], z[1][i], ok[1][i], z[2][i], ok[2][i], num)) {
       sv += static_cast<Scalar>(kW[i]) * num;
       lv += kW[i] * len;
     }
@@ -703,10 +705,12 @@ inline void finish_row(const Scalar* drow, const Scalar* pu_row, const Scalar* p
 }
 
 /// The map. Pass 1: gradients, the Sobel fast-path expression over whole rows (vectorised by the
-/// compiler, no per-pixel branch), then the pixels whose 3 × 3 neighbourhood is not all valid (or
-/// on the border) are recomputed with depth_gradient_at() (found by a byte mask scanned 8 pixels
-/// at a time). Pass 2: coherent window sums, register-blocked packets over the interior and
-/// window_pixel() at the border. Results are bit-identical to the per-pixel definition.
+/// compiler, no per-pixel branch; AVX2 when dispatched), then the pixels whose 3 × 3
+/// neighbourhood is not all valid (or on the border) are recomputed with depth_gradient_at()
+/// (found by a byte mask scanned 8 pixels at a time; rows without a missing neighbour skip the
+/// scan). r = 0: each row is finished right behind pass 1. kBox: separable column and row sums.
+/// kCoherent: window sums in register-blocked packets over the interior and window_pixel() at
+/// the border. Results are bit-identical to the per-pixel definitions.
 template <typename Scalar>
 void gradient_normals_into(const DepthRef<Scalar>& depth, const NormalOptions<Scalar>& options,
                            const char* fn, GradientNormals<Scalar>& out) {
@@ -932,8 +936,9 @@ template <typename Scalar>
 /// 2-D depth-gradient normals n = −∇z/|∇z| of an H × W depth image (metres; 0/NaN missing); see
 /// the file comment for the missing-aware Sobel gradient. At a silhouette n points INTO the
 /// object. Accepts Eigen::Map over a caller buffer without copying.
-/// @throws std::invalid_argument for an empty image, relative_jump_threshold not finite > 0 or
-///         min_gradient not finite ≥ 0.
+/// @throws std::invalid_argument for an empty image, relative_jump_threshold not finite > 0,
+///         min_gradient not finite ≥ 0, smoothing_radius outside 0..8 or window not a
+///         NormalWindow enumerator.
 [[nodiscard]] inline GradientNormals<float> depth_gradient_normals(
     const Eigen::Ref<const ImageX<float>>& depth, const NormalOptions<float>& options = {}) {
   return detail::gradient_normals_impl<float>(depth, options, "graspkit::depth_gradient_normals");
