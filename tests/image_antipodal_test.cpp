@@ -223,6 +223,34 @@ TYPED_TEST(Antipodal, RefinementFindsTheFaceNormalAndIsIdempotent) {
   }
 }
 
+// NormalOptions::window = kBox reaches the contact normals: each contact's 2-D normal is the
+// kBox map's normal at its contact pixel (bit for bit), and a wide box is still accepted.
+TYPED_TEST(Antipodal, BoxWindowContactNormalsAreTheBoxMapNormals) {
+  using S = TypeParam;
+  const syn::Camera cam = syn::camera_for(0.6);
+  const auto k = syn::intrinsics_of<S>(cam);
+  syn::Scene scene;
+  scene.table_depth = 0.6;
+  scene.boxes.push_back({Eigen::Vector2d(0.003, 0.002), 0.4, Eigen::Vector2d(0.02, 0.05), 0.05});
+  auto depth = syn::render_depth<S>(scene, cam);
+  std::mt19937 rng{kSeed};
+  syn::add_noise(depth, rng, 0.0005);
+  graspkit::AntipodalOptions<S> opt;
+  opt.background_depth = S(0.6);
+  opt.normals.window = graspkit::NormalWindow::kBox;
+  const auto map = graspkit::depth_gradient_normals(depth, opt.normals);
+  const graspkit::GraspCandidate<S> c{S(322), S(242), S(0.4), S(1)};
+  const auto g = graspkit::refine_grasp(k, depth, c, {}, opt);
+  ASSERT_TRUE(g.contacts_found);
+  EXPECT_EQ(g.status, GraspStatus::kAccepted);
+  for (int i = 0; i < 2; ++i) {
+    const int u = g.contact_pixels[i].x(), v = g.contact_pixels[i].y();
+    ASSERT_EQ(map.valid(v, u), 1);
+    EXPECT_EQ(g.normals_px[i].x(), map.normal_u(v, u));
+    EXPECT_EQ(g.normals_px[i].y(), map.normal_v(v, u));
+  }
+}
+
 TYPED_TEST(Antipodal, WidthLimitAndStatuses) {
   using S = TypeParam;
   const syn::Camera cam = syn::camera_for(0.6);

@@ -445,7 +445,7 @@ template <typename Contact>
 /// length < 2^22 (then t = max(length − k·step, 0) exactly): the same samples, positions,
 /// indices and object test, so the same first object sample.
 template <typename Contact>
-__attribute__((target("avx2"))) [[nodiscard]] JawResult<float> march_inside_avx2(
+[[nodiscard]] __attribute__((target("avx2"))) JawResult<float> march_inside_avx2(
     const AntipodalContext<float>& cx, float cu, float cv, float su, float sv, float length,
     Contact&& contact) {
   const float step = cx.options->step;
