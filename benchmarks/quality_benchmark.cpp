@@ -22,7 +22,12 @@ constexpr unsigned kSeed = 2026;
 // Case 0: the Dex-Net 2-soft-finger set (2 × (8 edges + 2 torsion) = 20 wrenches).
 // Cases 3, 4, 5: that many hard contacts × 8 edges on a sphere (radius 5 cm; a force-closure
 // grasp drawn with a fixed seed).
+// Cases 32, 64: that many random points on the unit sphere of R^6 (every point a hull vertex).
 graspkit::Matrix6X<double> make_case(int c) {
+  if (c == 32 || c == 64) {
+    std::mt19937 rng{kSeed + static_cast<unsigned>(c)};
+    return graspkit::test::sphere_points(6, c, rng);
+  }
   if (c == 0) {
     graspkit::ContactModel<double> model;
     model.type = graspkit::ContactType::kSoftFinger;
@@ -52,7 +57,11 @@ graspkit::Matrix6X<double> make_case(int c) {
   }
 }
 
-std::string case_label(int c) { return c == 0 ? "dexnet_2soft_x8" : std::to_string(c) + "hard_x8"; }
+std::string case_label(int c) {
+  if (c == 0) return "dexnet_2soft_x8";
+  if (c >= 32) return "sphere6d_" + std::to_string(c);
+  return std::to_string(c) + "hard_x8";
+}
 
 void BM_FerrariCanny_Graspkit(benchmark::State& state) {
   const auto W = make_case(static_cast<int>(state.range(0)));
@@ -98,13 +107,14 @@ void BM_ForceClosure_Qhull(benchmark::State& state) {
   state.SetLabel(case_label(static_cast<int>(state.range(0))));
 }
 
-// alg: 0 = kAuto, 1 = kFullHull, 2 = kExpansion (geometry/origin_query.hpp).
+// alg: 0 = kAuto (default: the origin query of geometry/origin_query.hpp, falling back to the
+// full hull only when the query cannot prove its answer), 1 = kFullHull, 2 = kExpansion (= kAuto).
 void cases(benchmark::internal::Benchmark* b) {
-  for (int c : {0, 3, 4, 5})
+  for (int c : {0, 3, 4, 5, 32, 64})
     for (int alg : {0, 1, 2}) b->Args({c, alg});
 }
 void qhull_cases(benchmark::internal::Benchmark* b) {
-  for (int c : {0, 3, 4, 5}) b->Args({c});
+  for (int c : {0, 3, 4, 5, 32, 64}) b->Args({c});
 }
 
 BENCHMARK(BM_FerrariCanny_Graspkit)->Apply(cases)->Unit(benchmark::kMicrosecond);

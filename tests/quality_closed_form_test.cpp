@@ -246,12 +246,15 @@ TEST(QualityClosedForm, DexNetModeReproducesDexNetEpsilon) {
             QualityStatus::kLowerDimensional);
 }
 
-// DISABLED: the Quickhull engine builds an invalid hull for the float-rounded Dex-Net set (a
-// facet with normal ≈ e_τx and offset 3e-12 that the torsion column [0; 0.0393 e_x] violates by
-// 0.0393); ε comes out 0. Enable once geometry/quickhull.hpp is fixed.
-TEST(QualityClosedForm, DISABLED_DexNetModeInFloat) {
+// The float-rounded Dex-Net set: the full Quickhull builds an invalid hull here (known hull bug
+// B5: a facet with normal ≈ e_τx and offset 3e-12 that a torsion column violates by 0.0393);
+// the default path (origin query, whose proven bounds also guard the hull fallback) does not.
+TEST(QualityClosedForm, DexNetModeInFloat) {
   const graspkit::Matrix6X<float> Wf = graspkit::test::dexnet_two_soft_fingers().cast<float>();
-  EXPECT_NEAR(static_cast<double>(graspkit::ferrari_canny(Wf).epsilon), 0.0390986298, 1e-6);
+  const auto r = graspkit::ferrari_canny(Wf);
+  EXPECT_TRUE(r.force_closure);
+  EXPECT_NEAR(static_cast<double>(r.epsilon), 0.0390986298, 1e-6);
+  EXPECT_TRUE(graspkit::is_force_closure(Wf));
 }
 
 TEST(QualityClosedForm, DexNetTorsionColumnsPutTheOriginOnTheBoundary) {

@@ -207,8 +207,9 @@ class OriginQueryEngine {
     int kslot;  // the kept facet's slot that points to `facet`
   };
   struct Slot {
-    std::uint64_t tag;  // key + 1, 0 = empty
+    std::uint64_t tag;  // the ridge key
     int ref;            // facet * 8 + slot, bitwise-negated once matched
+    unsigned gen;       // insertion that filled the slot (table_gen_); older = empty
   };
 
   int alloc() {
@@ -320,10 +321,17 @@ class OriginQueryEngine {
     int log2 = 6;
     while ((std::size_t{1} << log2) < entries + entries / 2) ++log2;
     const std::size_t size = std::size_t{1} << log2;
-    if (table_.size() < size) table_.assign(size, Slot{0, 0});
+    if (table_.size() < size) {
+      table_.assign(size, Slot{0, 0, 0});
+      table_gen_ = 0;
+    }
+    if (++table_gen_ == 0) {  // wrapped: clear the stamps
+      for (Slot& t : table_) t.gen = 0;
+      table_gen_ = 1;
+    }
+    const unsigned gen = table_gen_;
     const std::size_t mask = size - 1;
     const int shift = 64 - log2;
-    touched_.clear();
     std::size_t open = 0;
     bool ok = true;
     for (const int f : newf_) {
@@ -354,15 +362,15 @@ class OriginQueryEngine {
         } else {
           key = total - vh[t];
         }
-        const std::uint64_t tag = key + 1;  // 0 marks an empty slot
+        const std::uint64_t tag = key;
         const int k = slot_of[t];
         std::size_t h = static_cast<std::size_t>((key * 0x9e3779b97f4a7c15ULL) >> shift) & mask;
         while (true) {
           Slot& s = table_[h];
-          if (s.tag == 0) {
+          if (s.gen != gen) {
             s.tag = tag;
             s.ref = f * 8 + k;
-            touched_.push_back(h);
+            s.gen = gen;
             ++open;
             break;
           }
@@ -386,7 +394,6 @@ class OriginQueryEngine {
       }
       if (!ok) break;
     }
-    for (const std::size_t h : touched_) table_[h].tag = 0;
     return ok && open == 0;
   }
 
@@ -497,7 +504,7 @@ class OriginQueryEngine {
   std::vector<Horizon> horizon_;
   std::vector<Real> queue_;
   std::vector<Slot> table_;
-  std::vector<std::size_t> touched_;
+  unsigned table_gen_ = 0;
   bool exact_keys_ = false;
   int key_bits_ = 64;
 };
