@@ -135,9 +135,8 @@ TEST(QuickhullRegression, CorpusIsPresent) {
   }
 }
 
-// Known failure, bug B4 (5-D near_coplanar_1e-11_5d) in docs/known_hull_bugs.md: re-enable when
-// fixed.
-TEST(QuickhullRegression, DISABLED_EveryCaseDouble) {
+// near_coplanar_1e-11_5d was bug B4 (facets spanning only a 3-flat).
+TEST(QuickhullRegression, EveryCaseDouble) {
   for (const auto& f : case_files()) check_case<double>(load_case(f));
 }
 

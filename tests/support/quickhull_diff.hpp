@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <initializer_list>
 #include <limits>
 #include <random>
@@ -22,6 +23,19 @@
 
 namespace graspkit {
 namespace test {
+
+/// True in AddressSanitizer builds (the CI's Debug -O1 ASan + UBSan pass), where the
+/// differential suites run a seeded sample of every case family to stay within the time budget.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kSanitizedBuild = true;
+#else
+inline constexpr bool kSanitizedBuild = false;
+#endif
+
+/// True if case `i` of a seeded family runs in this build: every case in Release, every
+/// `stride`-th (always case 0) under sanitizers. Callers still generate every case, so the
+/// random streams and the cases that do run are the same in both builds.
+inline bool run_case(int i, int stride = 4) { return !kSanitizedBuild || i % stride == 0; }
 
 /// Checker options for a graspkit hull: containment/support within its own tolerance (plus
 /// rounding of the Scalar output), coplanarity threshold half of it.
@@ -75,6 +89,7 @@ template <int Dim>
 void differential_random_sets(int d, std::initializer_list<int> sizes, unsigned seed) {
   std::mt19937 rng{seed};
   for (int n : sizes) {
+    if (kSanitizedBuild && n > 200) n = 200;  // same family, smaller set
     const std::string tag =
         std::to_string(d) + "-D n=" + std::to_string(n) + " seed " + std::to_string(seed);
     expect_matches_qhull<double, Dim>(ball_points(d, n, rng), "ball " + tag);
@@ -96,6 +111,37 @@ void differential_coplanar_sets(int d, unsigned seed) {
   expect_matches_qhull<double, Dim>(cross_polytope_points(d), "cross polytope " + tag);
   const Eigen::MatrixXd r = random_rotation(d, rng) * cube_surface_points(d, 40, rng);
   expect_matches_qhull<double, Dim>(r, "rotated cube surface " + tag);
+}
+
+/// A 6-D grasp wrench set: the full comparison when Qhull builds the hull, otherwise Qhull's
+/// QH6154 and graspkit's kLowerDimensional with affine rank < 6.
+template <typename Scalar>
+void expect_grasp_matches_qhull(const Eigen::MatrixXd& w, const std::string& what,
+                                const HullCompareOptions& o) {
+  const Eigen::MatrixXd wd = w.cast<Scalar>().template cast<double>();
+  const QhullHull q = qhull_hull(wd);
+  if (q.ok()) {
+    expect_matches_qhull<Scalar, 6>(w, what, o);
+    return;
+  }
+  ASSERT_EQ(q.status, QhullStatus::kFlatSimplex) << what << ": " << q.message;
+  const auto hull = quickhull<Scalar, 6>(w.cast<Scalar>().eval());
+  EXPECT_EQ(hull.status(), HullStatus::kLowerDimensional) << what;
+  EXPECT_LT(hull.affine_rank(), 6) << what;
+}
+
+/// Seed of the random grasp family of the double differential tests.
+inline constexpr unsigned kRandomGraspSeed = 8128;
+
+/// Grasps begin..end−1 of the seeded random_grasp() stream against Qhull, in double (every
+/// grasp is generated, so the stream is the same whatever subset runs).
+inline void random_grasps_vs_qhull(unsigned seed, int begin, int end) {
+  std::mt19937 rng{seed};
+  for (int i = 0; i < end; ++i) {
+    const TestGrasp g = random_grasp(rng);
+    if (i < begin || !run_case(i)) continue;
+    expect_grasp_matches_qhull<double>(g.wrenches, g.description + " #" + std::to_string(i), {});
+  }
 }
 
 /// Lower-dimensional input: graspkit reports kLowerDimensional with `expected_rank`, Qhull

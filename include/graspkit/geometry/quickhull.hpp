@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "graspkit/core/error.hpp"
+#include "graspkit/geometry/detail/hull_input.hpp"
 #include "graspkit/geometry/detail/hull_linalg.hpp"
 #include "graspkit/geometry/detail/quickhull_engine.hpp"
 
@@ -18,8 +19,9 @@
 /// d-dimensional convex hull by Quickhull (Barber, Dobkin & Huhdanpaa 1996) with thick facets,
 /// coplanar-facet replacement, a manifold check of every horizon and a final merge of coplanar
 /// simplices into the true (possibly non-simplicial) facets, whose planes are refit in long
-/// double over all their vertices. Degenerate input (too few points, affine rank < Dim,
-/// duplicates) is a status, never an exception. See docs/quickhull.md.
+/// double over all their vertices; fragments of a true facet that the coplanar merge cannot
+/// reach (folds, sliver-cut pieces) are merged into it. Degenerate input (too few points, affine
+/// rank < Dim, duplicates) is a status, never an exception. See docs/quickhull.md.
 
 namespace graspkit {
 
@@ -183,8 +185,10 @@ class QuickhullWorkspace {
   /// Moves the last hull out of the workspace.
   [[nodiscard]] Hull take_hull() { return std::move(hull_); }
 
-  /// Number of points the last compute() could not insert because every attempt produced a
-  /// degenerate horizon (0 in all tests; such points may lie outside by more than tol).
+  /// Number of points the last compute() could not insert because every attempt (and four
+  /// deferred retries) produced a degenerate horizon. 0 on every double test set; > 0 on some
+  /// float grasp sets (docs/known_hull_bugs.md, B5). Such points may lie outside by more than
+  /// tol; callers may re-run with the columns in another order.
   [[nodiscard]] int num_skipped_points() const noexcept { return skipped_; }
 
  private:
@@ -198,23 +202,8 @@ class QuickhullWorkspace {
   template <typename Derived>
   static void validate(const Eigen::MatrixBase<Derived>& points,
                        const QuickhullOptions<Scalar>& options, const char* fn) {
-    if (Dim != Eigen::Dynamic) {
-      detail::require(points.rows() == Dim, fn, "points must have Dim = ", Dim,
-                      " rows (one point per column), got ", points.rows(), " rows");
-    } else {
-      detail::require(points.rows() >= 1 && points.rows() <= detail::kHullMaxDim, fn,
-                      "points.rows() (the dimension) must be in 1..", detail::kHullMaxDim, ", got ",
-                      points.rows());
-    }
-    detail::require(points.cols() < (Eigen::Index{1} << 30), fn,
-                    "too many points: ", points.cols());
-    detail::require_finite(points, fn, "points");
-    detail::require(std::isfinite(options.relative_tolerance) && options.relative_tolerance >= 0,
-                    fn, "options.relative_tolerance must be finite and >= 0, got ",
-                    options.relative_tolerance);
-    detail::require(std::isfinite(options.absolute_tolerance) && options.absolute_tolerance >= 0,
-                    fn, "options.absolute_tolerance must be finite and >= 0, got ",
-                    options.absolute_tolerance);
+    detail::validate_hull_points<Dim>(points, 1, fn);
+    detail::validate_hull_tolerances(options.relative_tolerance, options.absolute_tolerance, fn);
   }
 
   void reset_hull(HullStatus status, int d, int rank, Real tol) {
@@ -376,6 +365,8 @@ class QuickhullWorkspace {
     hull_.num_simplices_ = s;
     parent_.resize(static_cast<std::size_t>(s));
     for (int a = 0; a < s; ++a) parent_[a] = a;
+    fold_.assign(static_cast<std::size_t>(s), 0);
+    orient_.assign(static_cast<std::size_t>(s), 2);  // 2: not computed yet
     // 1. merge coplanar neighbours
     if (options.merge_coplanar) {
       for (int a = 0; a < s; ++a) {
@@ -401,111 +392,107 @@ class QuickhullWorkspace {
           if (coplanar) {
             const int ra = find(a), rb = find(b);
             if (ra != rb) parent_[std::max(ra, rb)] = std::min(ra, rb);
+            // fold test: the opposite vertices must lie on opposite sides of the shared ridge
+            // inside the common plane, i.e. (-1)^k sgn D_f != (-1)^l sgn D_g (vertex lists
+            // sorted, so the ridge has the same order in both)
+            signed char& cf = orient_[static_cast<std::size_t>(a)];
+            signed char& cg = orient_[static_cast<std::size_t>(b)];
+            if (cf == 2) cf = static_cast<signed char>(orientation(f, d));
+            if (cg == 2) cg = static_cast<signed char>(orientation(g, d));
+            const int of = cf, og = cg;
+            if (of == 0 || og == 0 || ((k + l) % 2 == 0) == (of == og)) {
+              fold_[static_cast<std::size_t>(a)] = 1;
+              fold_[static_cast<std::size_t>(b)] = 1;
+            }
           }
         }
       }
     }
-    // 2. group ids in order of first appearance
-    group_.assign(static_cast<std::size_t>(s), -1);
-    int num_groups = 0;
-    for (int a = 0; a < s; ++a) {
-      const int r = find(a);
-      if (group_[r] < 0) group_[r] = num_groups++;
-      group_[a] = group_[r];
-    }
-    // 3. simplices bucketed by group; each group's sorted vertex set (stamps, no global sort)
-    group_begin_.assign(static_cast<std::size_t>(num_groups) + 1, 0);
-    for (int a = 0; a < s; ++a) ++group_begin_[static_cast<std::size_t>(group_[a]) + 1];
-    for (int g = 0; g < num_groups; ++g) group_begin_[g + 1] += group_begin_[g];
-    gsimp_.resize(static_cast<std::size_t>(s));
-    cursor_.assign(group_begin_.begin(), group_begin_.end() - 1);
-    for (int a = 0; a < s; ++a) gsimp_[static_cast<std::size_t>(cursor_[group_[a]]++)] = a;
-    vmark_.assign(static_cast<std::size_t>(n), -1);
-    gv_.clear();
-    gvbegin_.assign(static_cast<std::size_t>(num_groups) + 1, 0);
-    for (int g = 0; g < num_groups; ++g) {
-      const std::size_t start = gv_.size();
-      for (int t = group_begin_[g]; t < group_begin_[g + 1]; ++t) {
-        const int* v = engine_.fverts(simp_[gsimp_[t]]);
-        for (int k = 0; k < d; ++k)
-          if (vmark_[v[k]] != g) {
-            vmark_[v[k]] = g;
-            gv_.push_back(v[k]);
-          }
-      }
-      std::sort(gv_.begin() + static_cast<std::ptrdiff_t>(start), gv_.end());
-      gvbegin_[g + 1] = static_cast<int>(gv_.size());
-    }
-    // 4. refit every group's plane in long double: QR null vector of the best-conditioned
-    //    d-subset of the group's vertices (greedy max-volume pivoting); if some vertex of the
-    //    group deviates from that plane, a least-squares fit (SVD) over all of them.
-    gnormal_.resize(static_cast<std::size_t>(num_groups) * d);
-    goffset_.resize(static_cast<std::size_t>(num_groups));
     const Real* c = engine_.interior();
-    for (int g = 0; g < num_groups; ++g) {
-      const int b0 = gvbegin_[g], b1 = gvbegin_[g + 1];
-      const int m = b1 - b0;
-      const int* gv = gv_.data() + b0;
-      LD nrm[detail::kHullMaxDim];
-      int sub[detail::kHullMaxDim];
-      if (m == d) {
-        for (int k = 0; k < d; ++k) sub[k] = gv[k];
-      } else {
-        select_subset(gv, m, d, sub);
+    Real maxabs = 0, radius = 0;
+    engine_.extent(&maxabs, &radius);
+    // incident normals differing by less than ~8 tol / R are indistinguishable
+    const Real span_tol =
+        std::min(Real(1e-6), std::max(Real(1e-13), 8 * tol / std::max(radius, tol)));
+    int num_groups = 0;
+    for (int pass = 0;; ++pass) {
+      // 2. group ids in order of first appearance
+      group_.assign(static_cast<std::size_t>(s), -1);
+      num_groups = 0;
+      for (int a = 0; a < s; ++a) {
+        const int r = find(a);
+        if (group_[r] < 0) group_[r] = num_groups++;
+        group_[a] = group_[r];
       }
-      {
-        // double QR when the subset is well conditioned, long double otherwise
-        Real ad[detail::kHullMaxDim * detail::kHullMaxDim];
-        Real nd[detail::kHullMaxDim];
-        const Real* x0 = engine_.point(sub[0]);
-        Real emax = 0;
-        for (int k = 1; k < d; ++k) {
-          const Real* xk = engine_.point(sub[k]);
-          for (int i = 0; i < d; ++i) {
-            ad[(k - 1) * d + i] = xk[i] - x0[i];
-            emax = std::max(emax, std::abs(ad[(k - 1) * d + i]));
-          }
+      // 3. simplices bucketed by group; each group's sorted vertex set (stamps, no global sort)
+      group_begin_.assign(static_cast<std::size_t>(num_groups) + 1, 0);
+      for (int a = 0; a < s; ++a) ++group_begin_[static_cast<std::size_t>(group_[a]) + 1];
+      for (int g = 0; g < num_groups; ++g) group_begin_[g + 1] += group_begin_[g];
+      gsimp_.resize(static_cast<std::size_t>(s));
+      cursor_.assign(group_begin_.begin(), group_begin_.end() - 1);
+      for (int a = 0; a < s; ++a) gsimp_[static_cast<std::size_t>(cursor_[group_[a]]++)] = a;
+      vmark_.assign(static_cast<std::size_t>(n), -1);
+      gv_.clear();
+      gvbegin_.assign(static_cast<std::size_t>(num_groups) + 1, 0);
+      for (int g = 0; g < num_groups; ++g) {
+        const std::size_t start = gv_.size();
+        for (int t = group_begin_[g]; t < group_begin_[g + 1]; ++t) {
+          const int* v = engine_.fverts(simp_[gsimp_[t]]);
+          for (int k = 0; k < d; ++k)
+            if (vmark_[v[k]] != g) {
+              vmark_[v[k]] = g;
+              gv_.push_back(v[k]);
+            }
         }
-        const Real rmin = detail::householder_null_vector(ad, d, nd);
-        if (rmin > 1e-3 * emax) {
-          for (int i = 0; i < d; ++i) nrm[i] = nd[i];
+        std::sort(gv_.begin() + static_cast<std::ptrdiff_t>(start), gv_.end());
+        gvbegin_[g + 1] = static_cast<int>(gv_.size());
+      }
+      // 4. refit every group's plane in long double: QR null vector of the best-conditioned
+      //    d-subset of the group's vertices (greedy max-volume pivoting); if some vertex of the
+      //    group deviates from that plane, a least-squares fit (SVD) over all of them.
+      gnormal_.resize(static_cast<std::size_t>(num_groups) * d);
+      goffset_.resize(static_cast<std::size_t>(num_groups));
+      gflat_.assign(static_cast<std::size_t>(num_groups), 0);
+      for (int g = 0; g < num_groups; ++g) {
+        const int b0 = gvbegin_[g], b1 = gvbegin_[g + 1];
+        const int m = b1 - b0;
+        const int* gv = gv_.data() + b0;
+        LD nrm[detail::kHullMaxDim];
+        int sub[detail::kHullMaxDim] = {};
+        if (m == d) {
+          for (int k = 0; k < d; ++k) sub[k] = gv[k];
         } else {
-          LD a[detail::kHullMaxDim * detail::kHullMaxDim];
+          select_subset(gv, m, d, sub);
+        }
+        {
+          // double QR when the subset is well conditioned, long double otherwise
+          Real ad[detail::kHullMaxDim * detail::kHullMaxDim];
+          Real nd[detail::kHullMaxDim];
+          const Real* x0 = engine_.point(sub[0]);
+          Real emax = 0;
           for (int k = 1; k < d; ++k) {
             const Real* xk = engine_.point(sub[k]);
-            for (int i = 0; i < d; ++i)
-              a[(k - 1) * d + i] = static_cast<LD>(xk[i]) - static_cast<LD>(x0[i]);
+            for (int i = 0; i < d; ++i) {
+              ad[(k - 1) * d + i] = xk[i] - x0[i];
+              emax = std::max(emax, std::abs(ad[(k - 1) * d + i]));
+            }
           }
-          detail::householder_null_vector(a, d, nrm);
+          const Real rmin = detail::householder_null_vector(ad, d, nd);
+          // vertices within ~tol of a (d-2)-flat: a sliver or fold fragment, not a true facet
+          if (!(rmin > 2 * tol)) gflat_[static_cast<std::size_t>(g)] = 1;
+          if (rmin > 1e-3 * emax) {
+            for (int i = 0; i < d; ++i) nrm[i] = nd[i];
+          } else {
+            LD a[detail::kHullMaxDim * detail::kHullMaxDim];
+            for (int k = 1; k < d; ++k) {
+              const Real* xk = engine_.point(sub[k]);
+              for (int i = 0; i < d; ++i)
+                a[(k - 1) * d + i] = static_cast<LD>(xk[i]) - static_cast<LD>(x0[i]);
+            }
+            detail::householder_null_vector(a, d, nrm);
+          }
         }
-      }
-      LD lo = 0, hi = 0;
-      for (int t = 0; t < m; ++t) {
-        const Real* x = engine_.point(gv[t]);
-        LD dot = 0;
-        for (int i = 0; i < d; ++i) dot += nrm[i] * static_cast<LD>(x[i]);
-        if (t == 0 || dot < lo) lo = dot;
-        if (t == 0 || dot > hi) hi = dot;
-      }
-      if (m > d && hi - lo > static_cast<LD>(tol) / 4) {
-        LD mean[detail::kHullMaxDim] = {};
-        for (int t = 0; t < m; ++t) {
-          const Real* x = engine_.point(gv[t]);
-          for (int i = 0; i < d; ++i) mean[i] += static_cast<LD>(x[i]);
-        }
-        for (int i = 0; i < d; ++i) mean[i] /= static_cast<LD>(m);
-        LD r[detail::kHullMaxDim * detail::kHullMaxDim] = {};
-        LD row[detail::kHullMaxDim];
-        for (int t = 0; t < m; ++t) {
-          const Real* x = engine_.point(gv[t]);
-          for (int i = 0; i < d; ++i) row[i] = static_cast<LD>(x[i]) - mean[i];
-          detail::givens_add_row(r, d, row);
-        }
-        detail::smallest_right_singular_vector(r, d, nrm);
-        LD nn = 0;
-        for (int i = 0; i < d; ++i) nn += nrm[i] * nrm[i];
-        nn = 1 / std::sqrt(nn);
-        for (int i = 0; i < d; ++i) nrm[i] *= nn;
+        LD lo = 0, hi = 0;
         for (int t = 0; t < m; ++t) {
           const Real* x = engine_.point(gv[t]);
           LD dot = 0;
@@ -513,46 +500,88 @@ class QuickhullWorkspace {
           if (t == 0 || dot < lo) lo = dot;
           if (t == 0 || dot > hi) hi = dot;
         }
+        if (m > d && hi - lo > static_cast<LD>(tol) / 4) {
+          LD mean[detail::kHullMaxDim] = {};
+          for (int t = 0; t < m; ++t) {
+            const Real* x = engine_.point(gv[t]);
+            for (int i = 0; i < d; ++i) mean[i] += static_cast<LD>(x[i]);
+          }
+          for (int i = 0; i < d; ++i) mean[i] /= static_cast<LD>(m);
+          LD r[detail::kHullMaxDim * detail::kHullMaxDim] = {};
+          LD row[detail::kHullMaxDim];
+          for (int t = 0; t < m; ++t) {
+            const Real* x = engine_.point(gv[t]);
+            for (int i = 0; i < d; ++i) row[i] = static_cast<LD>(x[i]) - mean[i];
+            detail::givens_add_row(r, d, row);
+          }
+          detail::smallest_right_singular_vector(r, d, nrm);
+          LD nn = 0;
+          for (int i = 0; i < d; ++i) nn += nrm[i] * nrm[i];
+          nn = 1 / std::sqrt(nn);
+          for (int i = 0; i < d; ++i) nrm[i] *= nn;
+          for (int t = 0; t < m; ++t) {
+            const Real* x = engine_.point(gv[t]);
+            LD dot = 0;
+            for (int i = 0; i < d; ++i) dot += nrm[i] * static_cast<LD>(x[i]);
+            if (t == 0 || dot < lo) lo = dot;
+            if (t == 0 || dot > hi) hi = dot;
+          }
+        }
+        LD side = 0;
+        for (int i = 0; i < d; ++i) side += nrm[i] * static_cast<LD>(c[i]);
+        LD off = hi;
+        if (side > 0.5L * (lo + hi)) {
+          for (int i = 0; i < d; ++i) nrm[i] = -nrm[i];
+          off = -lo;
+        }
+        for (int i = 0; i < d; ++i) gnormal_[static_cast<std::size_t>(g) * d + i] = nrm[i];
+        goffset_[g] = off;
       }
-      LD side = 0;
-      for (int i = 0; i < d; ++i) side += nrm[i] * static_cast<LD>(c[i]);
-      LD off = hi;
-      if (side > 0.5L * (lo + hi)) {
-        for (int i = 0; i < d; ++i) nrm[i] = -nrm[i];
-        off = -lo;
+      // 5. redundant (non-extreme) vertices: fewer than d incident facets, or incident normals
+      //    of rank < d. Incidences bucketed by vertex (counting sort).
+      vbegin_.assign(static_cast<std::size_t>(n) + 1, 0);
+      for (const int v : gv_) ++vbegin_[static_cast<std::size_t>(v) + 1];
+      for (int v = 0; v < n; ++v) vbegin_[v + 1] += vbegin_[v];
+      incid_.resize(gv_.size());
+      cursor_.assign(vbegin_.begin(), vbegin_.end() - 1);
+      for (int g = 0; g < num_groups; ++g)
+        for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t)
+          incid_[static_cast<std::size_t>(cursor_[gv_[t]]++)] = g;
+      redundant_.assign(static_cast<std::size_t>(n), 0);
+      hull_.vertices_.clear();
+      for (int v = 0; v < n; ++v) {
+        const int count = vbegin_[v + 1] - vbegin_[v];
+        if (count == 0) continue;
+        bool extreme = count >= d;
+        if (extreme && d >= 4) extreme = normals_span(vbegin_[v], vbegin_[v + 1], d, span_tol);
+        if (!extreme) {
+          redundant_[static_cast<std::size_t>(v)] = 1;
+        } else {
+          hull_.vertices_.push_back(v);
+        }
       }
-      for (int i = 0; i < d; ++i) gnormal_[static_cast<std::size_t>(g) * d + i] = nrm[i];
-      goffset_[g] = off;
-    }
-    // 5. redundant (non-extreme) vertices: fewer than d incident facets, or incident normals
-    //    of rank < d. Incidences bucketed by vertex (counting sort).
-    vbegin_.assign(static_cast<std::size_t>(n) + 1, 0);
-    for (const int v : gv_) ++vbegin_[static_cast<std::size_t>(v) + 1];
-    for (int v = 0; v < n; ++v) vbegin_[v + 1] += vbegin_[v];
-    incid_.resize(gv_.size());
-    cursor_.assign(vbegin_.begin(), vbegin_.end() - 1);
-    for (int g = 0; g < num_groups; ++g)
-      for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t)
-        incid_[static_cast<std::size_t>(cursor_[gv_[t]]++)] = g;
-    redundant_.assign(static_cast<std::size_t>(n), 0);
-    hull_.vertices_.clear();
-    // incident normals differing by less than ~8 tol / R are indistinguishable
-    Real maxabs = 0, radius = 0;
-    engine_.extent(&maxabs, &radius);
-    const Real span_tol =
-        std::min(Real(1e-6), std::max(Real(1e-13), 8 * tol / std::max(radius, tol)));
-    for (int v = 0; v < n; ++v) {
-      const int count = vbegin_[v + 1] - vbegin_[v];
-      if (count == 0) continue;
-      bool extreme = count >= d;
-      if (extreme && d >= 4) extreme = normals_span(vbegin_[v], vbegin_[v + 1], d, span_tol);
-      if (!extreme) {
-        redundant_[static_cast<std::size_t>(v)] = 1;
-      } else {
-        hull_.vertices_.push_back(v);
+      // 6. repair: a group that is flat, or keeps fewer than d extreme vertices, is a fragment
+      //    of a true facet that the coplanar-neighbour merge could not reach (a fold of the
+      //    triangulation, or a piece cut off by slivers). It joins a group incident to its
+      //    vertices whose plane contains all of them; then steps 2-5 are redone.
+      if (!options.merge_coplanar || pass >= 4) break;
+      bool merged = false;
+      for (int g = 0; g < num_groups; ++g) {
+        int extreme = 0;
+        for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) extreme += redundant_[gv_[t]] ? 0 : 1;
+        if (!gflat_[static_cast<std::size_t>(g)] && extreme >= d) continue;
+        const int target = same_plane_group(g, d, tol);
+        if (target < 0) continue;
+        const int ra = find(gsimp_[group_begin_[g]]), rb = find(gsimp_[group_begin_[target]]);
+        if (ra != rb) {
+          parent_[std::max(ra, rb)] = std::min(ra, rb);
+          fold_[static_cast<std::size_t>(ra)] = 1;  // fragments overlap their facet
+          merged = true;
+        }
       }
-    }
-    // 6. output
+      if (!merged) break;
+    }  // pass
+    // 7. output
     hull_.normals_.resize(d, num_groups);
     hull_.offsets_.resize(num_groups);
     hull_.facet_vertices_.resize(static_cast<std::size_t>(num_groups));
@@ -582,20 +611,142 @@ class QuickhullWorkspace {
       }
       std::sort(fn.begin(), fn.end());
     }
-    // 7. volume: cones from the interior point over the simplices
+    // 8. volume: cones from the interior point, sum of area_f * (b_f - n_f^T c) / d over the
+    //    facets. A single-simplex facet's cone is |det| / d!; a merged facet's area is the
+    //    (d-1)-volume of the hull of its vertices in its plane (immune to folded or overlapping
+    //    simplices in the triangulation of a coplanar patch).
     Real vol = 0;
     Real fact = 1;
     for (int k = 2; k <= d; ++k) fact *= k;
-    for (int a = 0; a < s; ++a) {
-      const int* v = engine_.fverts(simp_[a]);
-      Real m[detail::kHullMaxDim * detail::kHullMaxDim];
-      for (int k = 0; k < d; ++k) {
-        const Real* x = engine_.point(v[k]);
-        for (int i = 0; i < d; ++i) m[k * d + i] = x[i] - c[i];
+    // Both the sum of the simplices' cones (|det|, overlapping folds count twice) and the cone
+    // over the hull of the group's vertices (a non-convex group counts its concavities) are
+    // upper bounds of the group's cone: the smaller one is used.
+    for (int g = 0; g < num_groups; ++g) {
+      Real cones = 0;
+      for (int t = group_begin_[g]; t < group_begin_[g + 1]; ++t) {
+        const int* v = engine_.fverts(simp_[gsimp_[t]]);
+        Real m[detail::kHullMaxDim * detail::kHullMaxDim];
+        for (int k = 0; k < d; ++k) {
+          const Real* x = engine_.point(v[k]);
+          for (int i = 0; i < d; ++i) m[k * d + i] = x[i] - c[i];
+        }
+        cones += std::abs(detail::small_determinant(m, d)) / fact;
       }
-      vol += std::abs(detail::small_determinant(m, d));
+      bool folded = false;
+      for (int t = group_begin_[g]; t < group_begin_[g + 1] && !folded; ++t)
+        folded = fold_[static_cast<std::size_t>(gsimp_[t])] != 0;
+      if (folded) cones = std::min(cones, facet_area(g, d, tol, options) * height(g, d, c) / d);
+      vol += cones;
     }
-    hull_.volume_ = static_cast<Scalar>(vol / fact);
+    hull_.volume_ = static_cast<Scalar>(vol);
+  }
+
+  /// Sign of D_f = det[n_f, v_1 - v_0, ..., v_{d-1} - v_0] over simplex f's sorted vertices
+  /// (0 when |D_f| is at rounding level: unreliable, treated as a possible fold).
+  int orientation(int f, int d) const {
+    Real m[detail::kHullMaxDim * detail::kHullMaxDim];
+    const Real* n = engine_.fnormal(f);
+    const int* v = engine_.fverts(f);
+    const Real* x0 = engine_.point(v[0]);
+    Real scale = 0;
+    for (int i = 0; i < d; ++i) m[i] = n[i];
+    for (int k = 1; k < d; ++k) {
+      const Real* xk = engine_.point(v[k]);
+      for (int i = 0; i < d; ++i) {
+        m[k * d + i] = xk[i] - x0[i];
+        scale = std::max(scale, std::abs(m[k * d + i]));
+      }
+    }
+    const Real det = detail::small_determinant(m, d);
+    Real bound = 1e-10;
+    for (int k = 1; k < d; ++k) bound *= scale;
+    return det > bound ? 1 : det < -bound ? -1 : 0;
+  }
+
+  /// Distance from the interior point c to group g's plane (b - n^T c > 0).
+  Real height(int g, int d, const Real* c) const {
+    long double h = goffset_[static_cast<std::size_t>(g)];
+    for (int i = 0; i < d; ++i)
+      h -= gnormal_[static_cast<std::size_t>(g) * d + i] * static_cast<long double>(c[i]);
+    return static_cast<Real>(std::max(h, 0.0L));
+  }
+
+  /// (d-1)-volume of the convex hull of group g's vertices, projected onto its plane.
+  Real facet_area(int g, int d, Real tol, const QuickhullOptions<Scalar>& options) {
+    const int b0 = gvbegin_[g], m = gvbegin_[g + 1] - b0;
+    if (d == 2) {  // a segment: extent along the direction orthogonal to the normal
+      const long double nx = gnormal_[static_cast<std::size_t>(g) * 2],
+                        ny = gnormal_[static_cast<std::size_t>(g) * 2 + 1];
+      long double lo = 0, hi = 0;
+      for (int t = 0; t < m; ++t) {
+        const Real* x = engine_.point(gv_[b0 + t]);
+        const long double u = -ny * x[0] + nx * x[1];
+        if (t == 0 || u < lo) lo = u;
+        if (t == 0 || u > hi) hi = u;
+      }
+      return static_cast<Real>(hi - lo);
+    }
+    // orthonormal basis of the plane: Householder reflection mapping n to +-e_{d-1}
+    Real u[detail::kHullMaxDim] = {};
+    for (int i = 0; i < d; ++i)
+      u[i] = static_cast<Real>(gnormal_[static_cast<std::size_t>(g) * d + i]);
+    const Real sgn = u[d - 1] >= 0 ? Real(1) : Real(-1);
+    u[d - 1] += sgn;
+    Real uu = 0;
+    for (int i = 0; i < d; ++i) uu += u[i] * u[i];
+    if (!sub_) sub_ = std::make_unique<QuickhullWorkspace<Scalar, Eigen::Dynamic>>();
+    auto& se = sub_->engine_;
+    se.load_raw(d - 1, m);
+    Real* y = se.raw_points();
+    for (int t = 0; t < m; ++t) {
+      const Real* x = engine_.point(gv_[b0 + t]);
+      Real s = 0;
+      for (int i = 0; i < d; ++i) s += u[i] * x[i];
+      s *= 2 / uu;
+      for (int i = 0; i < d - 1; ++i)
+        y[static_cast<std::size_t>(t) * (d - 1) + i] = x[i] - s * u[i];
+    }
+    QuickhullOptions<Scalar> o = options;
+    o.compute_subspace_hull = false;
+    sub_->run(o, tol);
+    return sub_->hull_.status() == HullStatus::kOk ? static_cast<Real>(sub_->hull_.volume()) : 0;
+  }
+
+  /// A group other than g, incident to g's vertices, whose plane contains every vertex of g
+  /// within tol (and whose normal agrees with g's), or -1.
+  int same_plane_group(int g, int d, Real tol) const {
+    const int b0 = gvbegin_[g], b1 = gvbegin_[g + 1];
+    int best = -1;
+    std::size_t best_size = 0;
+    for (int t = b0; t < b1; ++t) {
+      const int v = gv_[t];
+      for (int w = vbegin_[v]; w < vbegin_[v + 1]; ++w) {
+        const int h = incid_[static_cast<std::size_t>(w)];
+        if (h == g || gflat_[static_cast<std::size_t>(h)]) continue;
+        const std::size_t size = static_cast<std::size_t>(gvbegin_[h + 1] - gvbegin_[h]);
+        if (best >= 0 && size <= best_size) continue;
+        if (!gflat_[static_cast<std::size_t>(g)]) {
+          long double cs = 0;
+          for (int i = 0; i < d; ++i)
+            cs += gnormal_[static_cast<std::size_t>(g) * d + i] *
+                  gnormal_[static_cast<std::size_t>(h) * d + i];
+          if (!(cs > 0.5L)) continue;
+        }
+        bool on = true;
+        for (int q = b0; q < b1 && on; ++q) {
+          const Real* x = engine_.point(gv_[q]);
+          long double s = -goffset_[static_cast<std::size_t>(h)];
+          for (int i = 0; i < d; ++i)
+            s += gnormal_[static_cast<std::size_t>(h) * d + i] * static_cast<long double>(x[i]);
+          on = std::abs(s) <= static_cast<long double>(tol);
+        }
+        if (on) {
+          best = h;
+          best_size = size;
+        }
+      }
+    }
+    return best;
   }
 
   /// True if the d+1 vertices of adjacent simplices f and g lie within tol of the long-double
@@ -704,7 +855,8 @@ class QuickhullWorkspace {
       vmark_, vbegin_, incid_, gmark_;
   std::vector<long double> gnormal_, goffset_;
   std::vector<Real> res_;
-  std::vector<unsigned char> redundant_;
+  std::vector<unsigned char> redundant_, gflat_, fold_;
+  std::vector<signed char> orient_;
 };
 
 template <typename Scalar, int Dim, typename Derived>

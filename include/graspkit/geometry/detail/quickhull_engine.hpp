@@ -93,8 +93,10 @@ class QuickhullEngine {
     const int d = dim();
     clear_facets();
     pnext_.assign(static_cast<std::size_t>(n_), -1);
+    vstamp_.assign(static_cast<std::size_t>(n_), 0);
     stamp_ = 0;
     skipped_ = 0;
+    requeued_ = 0;
     for (int i = 0; i < d; ++i) {
       Real s = 0;
       for (int k = 0; k <= d; ++k) s += point(pivots_[k])[i];
@@ -130,18 +132,44 @@ class QuickhullEngine {
     }
     for (int f = 0; f <= d; ++f)
       if (fhead_[f] >= 0) pending_.push_back(f);
-    while (!pending_.empty()) {
-      const int f0 = pending_.back();
-      pending_.pop_back();
-      if (!falive_[f0] || fhead_[f0] < 0) continue;
-      const int p = ffar_[f0];
-      bool done = try_insert(p, f0);
-      if (!done) {
-        // Give up on p: remove it from f0's outside set and keep going (counted).
-        remove_outside(f0, p);
-        ++skipped_;
-        if (fhead_[f0] >= 0) pending_.push_back(f0);
+    deferred_.clear();
+    for (int round = 0;; ++round) {
+      while (!pending_.empty()) {
+        const int f0 = pending_.back();
+        pending_.pop_back();
+        if (!falive_[f0] || fhead_[f0] < 0) continue;
+        const int p = ffar_[f0];
+        if (!try_insert(p, f0)) {
+          // Defer p: the hull around it changes as other points are added.
+          remove_outside(f0, p);
+          deferred_.push_back(p);
+          if (fhead_[f0] >= 0) pending_.push_back(f0);
+        }
       }
+      if (deferred_.empty()) break;
+      // Retry deferred points against the current hull (O(F) each; rare).
+      retry_.swap(deferred_);
+      deferred_.clear();
+      for (const int p : retry_) {
+        int f0 = -1;
+        Real best = tol_;
+        for (int f = 0; f < facet_capacity(); ++f)
+          if (falive_[f]) {
+            const Real dist = distance(f, point(p));
+            if (dist > best) {
+              best = dist;
+              f0 = f;
+            }
+          }
+        if (f0 < 0) continue;  // inside now
+        if (round < 4) {
+          push_outside(f0, p, best);
+          pending_.push_back(f0);
+        } else {
+          ++skipped_;  // give up (counted)
+        }
+      }
+      if (round >= 4) break;
     }
     return skipped_;
   }
@@ -169,6 +197,9 @@ class QuickhullEngine {
     const int d = dim();
     clear_facets();
     pnext_.assign(static_cast<std::size_t>(n_), -1);
+    vstamp_.assign(static_cast<std::size_t>(n_), 0);
+    stamp_ = 0;
+    requeued_ = 0;
     for (int k = 0; k <= d; ++k) pivots_[k] = simplex[k];
     for (int i = 0; i < d; ++i) {
       Real s = 0;
@@ -267,6 +298,21 @@ class QuickhullEngine {
   void release_facet(int f) {
     falive_[f] = 0;
     free_.push_back(f);
+  }
+
+  /// Keeps q (within tol of facet f's plane) so that it is re-checked when f is deleted: a
+  /// coplanar facet's replacement may pass below it (Qhull's coplanar sets).
+  /// Files q (not a vertex) with the new facets: outside set of the first one it is more than
+  /// tol above, else dropped (inside).
+  void classify_new(int q) {
+    const Real* xq = point(q);
+    for (const int nf : newf_) {
+      const Real dist = distance(nf, xq);
+      if (dist > tol_) {
+        push_outside(nf, q, dist);
+        return;
+      }
+    }
   }
 
   void push_outside(int f, int q, Real dist) {
@@ -529,6 +575,39 @@ class QuickhullEngine {
       newf_.clear();
       return false;
     }
+    // Vertices of deleted facets that are not on the new facets leave the hull: each must lie
+    // within tol below every new facet (deleting coplanar facets can otherwise cut them off);
+    // one that does not is re-queued as an outside point of the new facet it is farthest above.
+    lost_.clear();
+    bool any_coplanar = false;
+    for (const int f : visible_) any_coplanar |= !(fvd_[f] > 0);
+    if (any_coplanar)
+      for (const int nf : newf_) {
+        const int* v = fverts(nf);
+        for (int k = 0; k < d; ++k) vstamp_[v[k]] = stamp_;
+      }
+    for (const int f : visible_) {
+      if (!any_coplanar || fvd_[f] > 0)
+        continue;  // p strictly above f: f's vertices are inside the new cone
+      const int* v = fverts(f);
+      for (int k = 0; k < d; ++k) {
+        const int q = v[k];
+        if (vstamp_[q] == stamp_) continue;
+        vstamp_[q] = stamp_;
+        int best = -1;
+        Real best_dist = tol_;
+        for (const int nf : newf_) {
+          const Real dist = distance(nf, point(q));
+          if (dist > best_dist) {
+            best_dist = dist;
+            best = nf;
+          }
+        }
+        if (best < 0) continue;
+        lost_.push_back(q);
+        lost_.push_back(best);
+      }
+    }
     // Commit: re-link kept facets, retire deleted ones, redistribute their outside points.
     for (std::size_t i = 0; i < horizon_.size(); ++i) {
       const Horizon& h = horizon_[i];
@@ -542,22 +621,18 @@ class QuickhullEngine {
     for (const int f : visible_) {
       falive_[f] = 0;
       int q = fhead_[f];
-      fhead_[f] = -1;
       while (q >= 0) {
         const int next = pnext_[q];
-        if (q != p) {
-          const Real* xq = point(q);
-          for (const int nf : newf_) {
-            const Real dist = distance(nf, xq);
-            if (dist > tol_) {
-              push_outside(nf, q, dist);
-              break;
-            }
-          }
-        }
+        if (q != p) classify_new(q);
         q = next;
       }
+      fhead_[f] = -1;
       free_.push_back(f);
+    }
+    for (std::size_t i = 0; i < lost_.size(); i += 2) {
+      if (requeued_ >= n_) break;  // guard against ping-pong between coplanar points
+      ++requeued_;
+      push_outside(lost_[i + 1], lost_[i], distance(lost_[i + 1], point(lost_[i])));
     }
     for (const int nf : newf_)
       if (fhead_[nf] >= 0) pending_.push_back(nf);
@@ -593,6 +668,11 @@ class QuickhullEngine {
   std::vector<int> free_, pending_;
   // points
   std::vector<int> pnext_;
+  std::vector<int> vstamp_;  // per point: stamp_ of the last insertion that visited it
+  std::vector<int> lost_;    // (vertex, new facet) pairs re-queued by a last-resort insertion
+  std::vector<int> deferred_, retry_;  // points whose insertion failed, retried later
+  int requeued_ = 0;
+
   // per-insertion scratch
   std::vector<int> visible_, newf_;
   std::vector<Horizon> horizon_;

@@ -195,17 +195,43 @@ TEST(QuickhullVsCgal, ExactlyCoplanarSets) {
                        "duplicated cube corners", true);
 }
 
-// Known failure, bug B4 in docs/known_hull_bugs.md: re-enable when fixed.
-TEST(QuickhullVsCgal, DISABLED_NearCoplanarSets) {
+/// The near-coplanar family (seeded, in generation order): cube corners plus 30 face points
+/// with noise 1e-15, 1e-13, 1e-10 in 3-D and 4-D.
+struct NearCoplanarCase {
+  std::string what;
+  double noise = 0;
+  int dim = 0;
+  Eigen::MatrixXd points;
+};
+std::vector<NearCoplanarCase> near_coplanar_cases() {
   std::mt19937 rng{kSeed + 1};
+  std::vector<NearCoplanarCase> out;
   for (double noise : {1e-15, 1e-13, 1e-10}) {
     for (int d : {3, 4}) {
       Eigen::MatrixXd c = cube_surface_points(d, 0, rng);
       Eigen::MatrixXd q = near_coplanar_points(d, 30, rng, noise);
       Eigen::MatrixXd p(d, c.cols() + q.cols());
       p << c, q;
-      expect_matches_exact(p, std::to_string(d) + "-D near-coplanar noise " + sci(noise), false);
+      out.push_back({std::to_string(d) + "-D near-coplanar noise " + sci(noise), noise, d, p});
     }
+  }
+  return out;
+}
+
+// Was bug B4 (facets made of cube 2-faces, exact vertices outside by 2e-13).
+TEST(QuickhullVsCgal, NearCoplanarSets) {
+  for (const auto& c : near_coplanar_cases()) {
+    if (c.dim == 4 && c.noise == 1e-13) continue;  // remaining B4 case, see below
+    expect_matches_exact(c.points, c.what, false);
+  }
+}
+
+// Known failure, remaining bug B4 in docs/known_hull_bugs.md: 4-D, noise 1e-13 (3x the
+// tolerance): graspkit drops extreme face points as redundant and keeps "facets" made of four
+// cube corners spanning a 2-flat. Re-enable when fixed.
+TEST(QuickhullVsCgal, DISABLED_NearCoplanar4DNoiseAboveTolerance) {
+  for (const auto& c : near_coplanar_cases()) {
+    if (c.dim == 4 && c.noise == 1e-13) expect_matches_exact(c.points, c.what, false);
   }
 }
 

@@ -12,15 +12,14 @@ namespace {
 constexpr unsigned kSeed = 4713;
 
 TEST(QuickhullVsQhull, Random6D) { differential_random_sets<6>(6, {7, 16, 32, 64, 100}, kSeed); }
-// Known failure, bug B1 in docs/known_hull_bugs.md: re-enable when fixed.
-TEST(QuickhullVsQhull, DISABLED_Coplanar6D) { differential_coplanar_sets<6>(6, kSeed); }
+// Was bug B1 (a true facet split into coplanar fold fragments, volume 64.10 instead of 64).
+TEST(QuickhullVsQhull, Coplanar6D) { differential_coplanar_sets<6>(6, kSeed); }
 TEST(QuickhullVsQhull, RandomDynamicDim) {
   for (int d = 2; d <= 6; ++d) {
     differential_random_sets<Eigen::Dynamic>(d, {d + 1, 30}, kSeed + static_cast<unsigned>(d));
   }
 }
-// Known failure, bug B1 in docs/known_hull_bugs.md: re-enable when fixed.
-TEST(QuickhullVsQhull, DISABLED_CoplanarDynamicDim) {
+TEST(QuickhullVsQhull, CoplanarDynamicDim) {
   for (int d = 2; d <= 6; ++d) differential_coplanar_sets<Eigen::Dynamic>(d, kSeed);
 }
 

@@ -32,8 +32,8 @@ TEST(QuickhullVsQhullDegenerate, ExactDuplicates) {
   }
 }
 
-// Known failure, bug B4 in docs/known_hull_bugs.md: re-enable when fixed.
-TEST(QuickhullVsQhullDegenerate, DISABLED_NearCoplanarClusters) {
+// Was bug B4 (facets with < Dim vertices, points outside by O(1), wrong volume).
+TEST(QuickhullVsQhullDegenerate, NearCoplanarClusters) {
   std::mt19937 rng{kSeed + 1};
   for (int d = 2; d <= 5; ++d) {
     for (double noise : {1e-14, 1e-11, 1e-7}) {

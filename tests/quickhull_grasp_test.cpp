@@ -12,6 +12,7 @@
 #include "support/hull_checker.hpp"
 #include "support/point_sets.hpp"
 #include "support/qhull_oracle.hpp"
+#include "support/quickhull_diff.hpp"
 
 namespace graspkit {
 namespace {
@@ -51,6 +52,7 @@ TEST(QuickhullGrasp, RandomGraspSets) {
   std::mt19937 rng{kSeed};
   for (int t = 0; t < 12; ++t) {
     const auto g = test::random_grasp(rng);
+    if (!test::run_case(t)) continue;  // every 4th grasp under sanitizers
     const auto h = quickhull<double, 6>(g.wrenches);
     if (h.status() != HullStatus::kOk) {
       EXPECT_EQ(h.status(), HullStatus::kLowerDimensional) << g.description;
@@ -83,11 +85,12 @@ TEST(QuickhullGrasp, RandomSetsAllDimsLikeQhull) {
 
 TEST(QuickhullGrasp, Large3DSetsAreValid) {
   std::mt19937 rng{kSeed};
-  const Eigen::MatrixXd s = test::sphere(3, 3000, rng);
+  const int n = test::kSanitizedBuild ? 600 : 3000;
+  const Eigen::MatrixXd s = test::sphere(3, n, rng);
   const auto h = quickhull<double, 3>(s);
   ASSERT_EQ(h.status(), HullStatus::kOk);
-  EXPECT_EQ(h.vertices().size(), 3000u);
-  EXPECT_EQ(h.num_facets(), 2 * 3000 - 4);
+  EXPECT_EQ(static_cast<int>(h.vertices().size()), n);
+  EXPECT_EQ(h.num_facets(), 2 * n - 4);
   const auto q = test::qhull_hull(s);
   EXPECT_NEAR(h.volume(), q.volume, 1e-12);
   test::HullCheckOptions opt;

@@ -29,6 +29,8 @@ const char* name(OriginStatus s) {
       return "kLowerDimensional";
     case OriginStatus::kEmpty:
       return "kEmpty";
+    case OriginStatus::kUndecided:
+      return "kUndecided";
   }
   return "?";
 }

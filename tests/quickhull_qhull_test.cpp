@@ -23,9 +23,10 @@ TEST(QuickhullVsQhull, Coplanar3D) { differential_coplanar_sets<3>(3, kSeed); }
 
 TEST(QuickhullVsQhull, ThreeDLarge) {
   std::mt19937 rng{kSeed};
-  expect_matches_qhull<double, 3>(ball_points(3, 5000, rng), "3-D ball 5000");
-  expect_matches_qhull<double, 3>(sphere_points(3, 3000, rng), "3-D sphere 3000");
-  expect_matches_qhull<double, 3>(cube_points(3, 5000, rng), "3-D cube 5000");
+  const int scale = kSanitizedBuild ? 5 : 1;  // same families, smaller sets under sanitizers
+  expect_matches_qhull<double, 3>(ball_points(3, 5000 / scale, rng), "3-D ball");
+  expect_matches_qhull<double, 3>(sphere_points(3, 3000 / scale, rng), "3-D sphere");
+  expect_matches_qhull<double, 3>(cube_points(3, 5000 / scale, rng), "3-D cube");
 }
 
 TEST(QuickhullVsQhull, GridIn3DKeepsOnlyCorners) {

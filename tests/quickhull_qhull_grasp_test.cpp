@@ -16,39 +16,20 @@ namespace graspkit {
 namespace test {
 namespace {
 
-constexpr unsigned kSeed = 8128;
+constexpr unsigned kSeed = kRandomGraspSeed;
 
-/// Full comparison when Qhull builds the hull, lower-dimensional agreement otherwise.
-template <typename Scalar>
-void grasp_case(const Eigen::MatrixXd& w, const std::string& what, const HullCompareOptions& o) {
-  const Eigen::MatrixXd wd = w.cast<Scalar>().template cast<double>();
-  const QhullHull q = qhull_hull(wd);
-  if (q.ok()) {
-    expect_matches_qhull<Scalar, 6>(w, what, o);
-    return;
-  }
-  ASSERT_EQ(q.status, QhullStatus::kFlatSimplex) << what << ": " << q.message;
-  const auto hull = quickhull<Scalar, 6>(w.cast<Scalar>().eval());
-  EXPECT_EQ(hull.status(), HullStatus::kLowerDimensional) << what;
-  EXPECT_LT(hull.affine_rank(), 6) << what;
-}
+// Was bugs B2, B3, B6 (coplanar pieces left unmerged, folded patches counted twice in the volume).
+// Grasps #0..#19 here, #20..#39 in quickhull_qhull_grasp2_test.cpp (same seeded stream).
+TEST(QuickhullVsQhullGrasp, RandomGraspsDouble) { random_grasps_vs_qhull(kSeed, 0, 20); }
 
-// Known failure, bug B6 (volume only) in docs/known_hull_bugs.md: re-enable when fixed.
-TEST(QuickhullVsQhullGrasp, DISABLED_RandomGraspsDouble) {
-  std::mt19937 rng{kSeed};
-  for (int i = 0; i < 40; ++i) {
-    const TestGrasp g = random_grasp(rng);
-    grasp_case<double>(g.wrenches, g.description + " #" + std::to_string(i), {});
-  }
-}
-
-// Known failure, bug B5 in docs/known_hull_bugs.md: re-enable when fixed.
+// Known failure, bug B5 in docs/known_hull_bugs.md (float input: points outside the hull by up
+// to 0.1, e.g. #14 "box k=4 m=13 mu=0.813876 soft"; ε and verdicts agree): re-enable when fixed.
 TEST(QuickhullVsQhullGrasp, DISABLED_RandomGraspsFloat) {
   std::mt19937 rng{kSeed + 1};
   for (int i = 0; i < 25; ++i) {
     const TestGrasp g = random_grasp(rng);
-    grasp_case<float>(g.wrenches, g.description + " #" + std::to_string(i) + " (float)",
-                      float_compare_options());
+    expect_grasp_matches_qhull<float>(
+        g.wrenches, g.description + " #" + std::to_string(i) + " (float)", float_compare_options());
   }
 }
 
