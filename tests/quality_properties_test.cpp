@@ -183,10 +183,10 @@ TEST(QualityProperties, AlgorithmsAndScalarsAgree) {
 }
 
 // float input (rounded to float, evaluated in double) must give the double verdict and ε to
-// float precision (ε is 1-Lipschitz in the data). DISABLED: the Quickhull engine currently builds
-// invalid hulls for many float-rounded grasp sets (a facet violated by a whole torsion column;
-// see the quality report); enable once geometry/quickhull.hpp passes this test.
-TEST(QualityProperties, DISABLED_FloatInputMatchesDouble) {
+// float precision (ε is 1-Lipschitz in the data). The default path is the origin query, whose ε
+// bounds are proven, so this holds although the full hull of float-rounded grasp sets can still
+// be invalid (bug B5 in docs/known_hull_bugs.md).
+TEST(QualityProperties, FloatInputMatchesDouble) {
   std::mt19937 rng{kSeed + 5};
   for (int t = 0; t < 40; ++t) {
     const auto tg = graspkit::test::random_grasp(rng);
