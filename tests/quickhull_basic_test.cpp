@@ -87,7 +87,7 @@ TEST(QuickhullBasic, CrossPolytopeAndSimplexAllDims) {
 
 TEST(QuickhullBasic, DeducedOverloadAndFixedVsDynamicAgree) {
   std::mt19937 rng{kSeed};
-  const Eigen::MatrixXd p = test::ball(4, 60, rng);
+  const Eigen::MatrixXd p = test::ball_points(4, 60, rng);
   const Eigen::Matrix<double, 4, Eigen::Dynamic> pf = p;
   const auto a = quickhull(pf);
   const auto b = quickhull<double, Eigen::Dynamic>(p);
@@ -102,7 +102,8 @@ TEST(QuickhullBasic, BruteForceOracleRandomAllDims) {
   for (int d = 2; d <= 6; ++d) {
     for (int trial = 0; trial < 3; ++trial) {
       const int n = d + 4 + trial * 3;
-      const Eigen::MatrixXd p = trial == 1 ? test::sphere(d, n, rng) : test::cube(d, n, rng);
+      const Eigen::MatrixXd p =
+          trial == 1 ? test::sphere_points(d, n, rng) : test::cube_points(d, n, rng);
       const auto h = quickhull<double, Eigen::Dynamic>(p);
       ASSERT_EQ(h.status(), HullStatus::kOk);
       EXPECT_TRUE(test::matches_brute_force(p, h, 1e-10, 1e-9)) << "d=" << d << " n=" << n;
@@ -116,19 +117,19 @@ TEST(QuickhullBasic, BruteForceOracleRandomAllDims) {
 TEST(QuickhullBasic, BruteForceOracleDegenerateSets) {
   // grids (coplanar facets with interior points, collinear edge points) and duplicates
   for (int d = 2; d <= 4; ++d) {
-    const Eigen::MatrixXd g = test::grid(d, d == 4 ? 2 : 3);
+    const Eigen::MatrixXd g = test::grid_points(d, d == 4 ? 2 : 3);
     const auto h = quickhull<double, Eigen::Dynamic>(g);
     ASSERT_EQ(h.status(), HullStatus::kOk);
     EXPECT_EQ(h.num_facets(), 2 * d) << d;
     EXPECT_EQ(static_cast<int>(h.vertices().size()), 1 << d) << d;
     EXPECT_NEAR(h.volume(), std::pow(2.0, d), 1e-12);
-    EXPECT_TRUE(test::check_hull_object(test::grid(d, 4),
-                                        quickhull<double, Eigen::Dynamic>(test::grid(d, 4))));
+    EXPECT_TRUE(test::check_hull_object(
+        test::grid_points(d, 4), quickhull<double, Eigen::Dynamic>(test::grid_points(d, 4))));
     EXPECT_TRUE(test::matches_brute_force(g, h, 1e-10, 1e-9)) << d;
     EXPECT_TRUE(test::check_hull_object(g, h)) << d;
   }
   std::mt19937 rng{kSeed};
-  Eigen::MatrixXd p = test::cube(3, 12, rng);
+  Eigen::MatrixXd p = test::cube_points(3, 12, rng);
   Eigen::MatrixXd dup(3, 36);
   dup << p, p, p;
   const auto h = quickhull<double, 3>(dup);
@@ -143,7 +144,7 @@ TEST(QuickhullBasic, BruteForceOracleDegenerateSets) {
 }
 
 TEST(QuickhullBasic, DexNetWrenchSetEpsilon) {
-  const Eigen::MatrixXd w = test::dexnet_set();
+  const Eigen::MatrixXd w = test::dexnet_two_soft_fingers();
   const auto h = quickhull<double, 6>(w);
   ASSERT_EQ(h.status(), HullStatus::kOk);
   EXPECT_NEAR(h.min_offset(), 0.0390986298, 1e-10);
@@ -240,7 +241,7 @@ TEST(QuickhullBasic, OneDimensional) {
 
 TEST(QuickhullBasic, FloatMatchesDouble) {
   std::mt19937 rng{kSeed};
-  const Eigen::MatrixXd p = test::cube(3, 200, rng);
+  const Eigen::MatrixXd p = test::cube_points(3, 200, rng);
   const Eigen::MatrixXf pf = p.cast<float>();
   const auto hf = quickhull<float, Eigen::Dynamic>(pf);
   const auto hd = quickhull<double, Eigen::Dynamic>(pf.cast<double>());
@@ -250,7 +251,7 @@ TEST(QuickhullBasic, FloatMatchesDouble) {
   test::HullCheckOptions opt;
   opt.tolerance = 1e-5;
   EXPECT_TRUE(test::check_hull_object(pf.cast<double>(), hf, opt));
-  const Eigen::MatrixXf wf = test::dexnet_set().cast<float>();
+  const Eigen::MatrixXf wf = test::dexnet_two_soft_fingers().cast<float>();
   const auto hw = quickhull<float, 6>(wf);
   ASSERT_EQ(hw.status(), HullStatus::kOk);
   EXPECT_NEAR(hw.min_offset(), 0.0390986298f, 1e-5f);
@@ -260,7 +261,7 @@ TEST(QuickhullBasic, WorkspaceReuseGivesSameResults) {
   std::mt19937 rng{kSeed};
   QuickhullWorkspace<double, 6> ws;
   const Eigen::MatrixXd a = test::sphere_grasp(3, rng, 0.5, 8, 0.1);
-  const Eigen::MatrixXd b = test::ball(6, 40, rng);
+  const Eigen::MatrixXd b = test::ball_points(6, 40, rng);
   const auto ha = quickhull<double, 6>(a);
   const auto hb = quickhull<double, 6>(b);
   for (int rep = 0; rep < 3; ++rep) {
@@ -291,7 +292,7 @@ TEST(QuickhullBasic, UnmergedOptionGivesSimplices) {
 
 TEST(QuickhullBasic, ToleranceScalesWithExtent) {
   std::mt19937 rng{kSeed};
-  const Eigen::MatrixXd p = test::cube(3, 50, rng);
+  const Eigen::MatrixXd p = test::cube_points(3, 50, rng);
   const auto h1 = quickhull<double, 3>(p);
   const auto h2 = quickhull<double, 3>(Eigen::MatrixXd(1000.0 * p));
   EXPECT_NEAR(h2.tolerance() / h1.tolerance(), 1000.0, 1e-6);

@@ -37,7 +37,7 @@ void expect_like_qhull(const Eigen::MatrixXd& w, const std::string& what) {
 }
 
 TEST(QuickhullGrasp, NamedWrenchSets) {
-  expect_like_qhull(test::dexnet_set(), "dexnet");
+  expect_like_qhull(test::dexnet_two_soft_fingers(), "dexnet");
   expect_like_qhull(test::dexnet_two_soft_fingers(), "dexnet (support)");
   expect_like_qhull(test::equator_grasp(3), "equator 3");
   expect_like_qhull(test::equator_grasp(4), "equator 4");
@@ -74,19 +74,19 @@ TEST(QuickhullGrasp, TwoHardFingersRankFiveNeverASliver) {
 TEST(QuickhullGrasp, RandomSetsAllDimsLikeQhull) {
   std::mt19937 rng{kSeed};
   for (int d = 2; d <= 6; ++d) {
-    expect_like_qhull(test::ball(d, 100, rng), "ball d=" + std::to_string(d));
-    expect_like_qhull(test::sphere(d, 60, rng), "sphere d=" + std::to_string(d));
-    expect_like_qhull(test::cube(d, 80, rng), "cube d=" + std::to_string(d));
+    expect_like_qhull(test::ball_points(d, 100, rng), "ball d=" + std::to_string(d));
+    expect_like_qhull(test::sphere_points(d, 60, rng), "sphere d=" + std::to_string(d));
+    expect_like_qhull(test::cube_points(d, 80, rng), "cube d=" + std::to_string(d));
   }
   // grids: massively coplanar and cospherical
-  expect_like_qhull(test::grid(3, 5), "grid 3x5");
-  expect_like_qhull(test::grid(4, 3), "grid 4x3");
+  expect_like_qhull(test::grid_points(3, 5), "grid 3x5");
+  expect_like_qhull(test::grid_points(4, 3), "grid 4x3");
 }
 
 TEST(QuickhullGrasp, Large3DSetsAreValid) {
   std::mt19937 rng{kSeed};
   const int n = test::kSanitizedBuild ? 600 : 3000;
-  const Eigen::MatrixXd s = test::sphere(3, n, rng);
+  const Eigen::MatrixXd s = test::sphere_points(3, n, rng);
   const auto h = quickhull<double, 3>(s);
   ASSERT_EQ(h.status(), HullStatus::kOk);
   EXPECT_EQ(static_cast<int>(h.vertices().size()), n);

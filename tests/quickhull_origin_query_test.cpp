@@ -73,21 +73,21 @@ TEST(OriginQuery, AgreesWithQhullOnGraspSets) {
   for (int k = 3; k <= 4; ++k)
     for (int t = 0; t < 5; ++t)
       expect_agrees<6>(test::sphere_grasp(k, rng, 0.5, 8, t % 2 ? 0.2 : 0.0), "sphere grasp");
-  expect_agrees<6>(test::dexnet_set(), "dexnet");
-  const auto q = origin_query<double, 6>(test::dexnet_set());
+  expect_agrees<6>(test::dexnet_two_soft_fingers(), "dexnet");
+  const auto q = origin_query<double, 6>(test::dexnet_two_soft_fingers());
   EXPECT_NEAR(q.margin(), 0.0390986298, 1e-10);  // Dex-Net's published case (peers.md)
 }
 
 TEST(OriginQuery, AgreesWithQhullOnRandomSets) {
   std::mt19937 rng{kSeed};
   for (int t = 0; t < 30; ++t) {
-    Eigen::MatrixXd p = test::ball(6, 30 + t, rng);
+    Eigen::MatrixXd p = test::ball_points(6, 30 + t, rng);
     p.colwise() += Eigen::VectorXd::Constant(6, 0.15 * (t % 5));  // origin inside → outside
     expect_agrees<6>(p, "ball " + std::to_string(t));
   }
   for (int d = 2; d <= 5; ++d) {
     for (int t = 0; t < 5; ++t) {
-      const Eigen::MatrixXd p = test::cube(d, 20 + 10 * t, rng);
+      const Eigen::MatrixXd p = test::cube_points(d, 20 + 10 * t, rng);
       expect_agrees<Eigen::Dynamic>(p, "cube d=" + std::to_string(d));
     }
   }
@@ -96,7 +96,7 @@ TEST(OriginQuery, AgreesWithQhullOnRandomSets) {
 TEST(OriginQuery, FloatInput) {
   std::mt19937 rng{kSeed};
   for (int d = 2; d <= 5; ++d) {
-    const Eigen::MatrixXf pf = test::cube(d, 50, rng).cast<float>();
+    const Eigen::MatrixXf pf = test::cube_points(d, 50, rng).cast<float>();
     const Eigen::MatrixXd p = pf.cast<double>();
     const auto h = test::qhull_hull(p);
     ASSERT_TRUE(h.ok()) << d;
@@ -112,7 +112,7 @@ TEST(OriginQuery, FloatInput) {
 TEST(OriginQuery, TerminatesOnFloatRoundedSets) {
   std::mt19937 rng{kSeed + 1};
   std::vector<Eigen::MatrixXd> sets;
-  sets.push_back(test::dexnet_set().cast<float>().cast<double>());
+  sets.push_back(test::dexnet_two_soft_fingers().cast<float>().cast<double>());
   for (int t = 0; t < 25; ++t)
     sets.push_back(test::random_grasp(rng).wrenches.cast<float>().cast<double>());
   for (std::size_t i = 0; i < sets.size(); ++i) {
@@ -147,7 +147,7 @@ TEST(OriginQuery, TerminatesOnFloatRoundedSets) {
 
 TEST(OriginQuery, FacetBudgetStopsWithValidBounds) {
   std::mt19937 rng{kSeed + 2};
-  const Eigen::MatrixXd w = test::sphere(6, 64, rng);
+  const Eigen::MatrixXd w = test::sphere_points(6, 64, rng);
   const double m = test::qhull_hull(w).origin_margin();
   OriginQueryOptions<double> opt;
   opt.max_facets = 40;
@@ -166,7 +166,7 @@ TEST(OriginQuery, FacetBudgetStopsWithValidBounds) {
 }
 
 TEST(OriginQuery, EarlyExitDecidesThreshold) {
-  const Eigen::MatrixXd w = test::dexnet_set();
+  const Eigen::MatrixXd w = test::dexnet_two_soft_fingers();
   OriginQueryOptions<double> opt;
   opt.early_exit = true;
   opt.threshold = 0.01;  // ε = 0.039 > 0.01
@@ -202,7 +202,7 @@ TEST(OriginQuery, DegenerateInput) {
   EXPECT_NEAR(b.margin_upper, 0.0, 1e-15);
   // exact duplicates change nothing
   std::mt19937 rng{kSeed + 3};
-  const Eigen::MatrixXd d = test::dexnet_set();
+  const Eigen::MatrixXd d = test::dexnet_two_soft_fingers();
   const Eigen::MatrixXd dd = test::with_duplicates(d, 15, rng);
   EXPECT_NEAR((origin_query<double, 6>(dd).margin()), 0.0390986298023676, 1e-13);
 }
@@ -210,8 +210,8 @@ TEST(OriginQuery, DegenerateInput) {
 TEST(OriginQuery, WorkspaceReuse) {
   std::mt19937 rng{kSeed};
   OriginQueryWorkspace<double, 6> ws;
-  const Eigen::MatrixXd a = test::dexnet_set();
-  const Eigen::MatrixXd b = test::ball(6, 40, rng);
+  const Eigen::MatrixXd a = test::dexnet_two_soft_fingers();
+  const Eigen::MatrixXd b = test::ball_points(6, 40, rng);
   const auto qa = origin_query<double, 6>(a);
   const auto qb = origin_query<double, 6>(b);
   for (int rep = 0; rep < 3; ++rep) {

@@ -1,7 +1,8 @@
 #pragma once
 
 // Test helpers of the Quickhull tests (hull engineer): a brute-force facet oracle and small
-// point-set builders. Independent of graspkit's hull code.
+// wrench-set builders (the generic point sets are in support/point_sets.hpp). Independent of
+// graspkit's hull code.
 
 #include <gtest/gtest.h>
 
@@ -13,6 +14,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "support/point_sets.hpp"
 
 namespace graspkit {
 namespace test {
@@ -100,21 +103,6 @@ template <typename Hull>
   return ::testing::AssertionFailure() << err.str();
 }
 
-/// Regular grid {0..k-1}^dim scaled to [-1, 1]^dim (massively coplanar and cospherical).
-inline Eigen::MatrixXd grid(int dim, int k) {
-  int n = 1;
-  for (int i = 0; i < dim; ++i) n *= k;
-  Eigen::MatrixXd p(dim, n);
-  for (int j = 0; j < n; ++j) {
-    int r = j;
-    for (int i = 0; i < dim; ++i) {
-      p(i, j) = -1.0 + 2.0 * (r % k) / (k - 1);
-      r /= k;
-    }
-  }
-  return p;
-}
-
 /// The 6-D primitive wrenches of contacts (positions p_i, inward normals n_i): m cone edges
 /// f_j = n + mu (cos t1 + sin t2), wrench [f; s · p × f], plus [0; ±c n] when c > 0.
 inline Eigen::MatrixXd wrench_set(const std::vector<Eigen::Vector3d>& pos,
@@ -147,14 +135,6 @@ inline Eigen::MatrixXd wrench_set(const std::vector<Eigen::Vector3d>& pos,
   return w;
 }
 
-/// The Dex-Net two-soft-finger box set of the issue (20 wrenches, exact ε 0.0390986298).
-inline Eigen::MatrixXd dexnet_set() {
-  const double pi = 3.14159265358979323846;
-  return wrench_set({Eigen::Vector3d(0.025, 0, 0), Eigen::Vector3d(-0.025, 0, 0)},
-                    {Eigen::Vector3d(-1, 0, 0), Eigen::Vector3d(1, 0, 0)}, 0.5, 8,
-                    pi * 0.005 * 0.005 * 0.5 * 1000, 1000);
-}
-
 /// k random contacts on the unit sphere with inward normals.
 template <typename Rng>
 Eigen::MatrixXd sphere_grasp(int k, Rng& rng, double mu, int m, double torsion) {
@@ -167,43 +147,6 @@ Eigen::MatrixXd sphere_grasp(int k, Rng& rng, double mu, int m, double torsion) 
     nrm.push_back(-u);
   }
   return wrench_set(pos, nrm, mu, m, torsion, 1.0);
-}
-
-/// n points uniform in the unit ball (dim-D).
-template <typename Rng>
-Eigen::MatrixXd ball(int dim, int n, Rng& rng) {
-  std::normal_distribution<double> g;
-  std::uniform_real_distribution<double> u(0, 1);
-  Eigen::MatrixXd p(dim, n);
-  for (int j = 0; j < n; ++j) {
-    Eigen::VectorXd x(dim);
-    for (int i = 0; i < dim; ++i) x(i) = g(rng);
-    p.col(j) = x.normalized() * std::pow(u(rng), 1.0 / dim);
-  }
-  return p;
-}
-
-/// n points on the unit sphere (dim-D).
-template <typename Rng>
-Eigen::MatrixXd sphere(int dim, int n, Rng& rng) {
-  std::normal_distribution<double> g;
-  Eigen::MatrixXd p(dim, n);
-  for (int j = 0; j < n; ++j) {
-    Eigen::VectorXd x(dim);
-    for (int i = 0; i < dim; ++i) x(i) = g(rng);
-    p.col(j) = x.normalized();
-  }
-  return p;
-}
-
-/// n points uniform in [-1, 1]^dim.
-template <typename Rng>
-Eigen::MatrixXd cube(int dim, int n, Rng& rng) {
-  std::uniform_real_distribution<double> u(-1, 1);
-  Eigen::MatrixXd p(dim, n);
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < dim; ++i) p(i, j) = u(rng);
-  return p;
 }
 
 }  // namespace test

@@ -483,23 +483,11 @@ class QuickhullWorkspace {
           if (rmin > 1e-3 * emax) {
             for (int i = 0; i < d; ++i) nrm[i] = nd[i];
           } else {
-            LD a[detail::kHullMaxDim * detail::kHullMaxDim];
-            for (int k = 1; k < d; ++k) {
-              const Real* xk = engine_.point(sub[k]);
-              for (int i = 0; i < d; ++i)
-                a[(k - 1) * d + i] = static_cast<LD>(xk[i]) - static_cast<LD>(x0[i]);
-            }
-            detail::householder_null_vector(a, d, nrm);
+            long_double_normal(sub, d, nrm);
           }
         }
         LD lo = 0, hi = 0;
-        for (int t = 0; t < m; ++t) {
-          const Real* x = engine_.point(gv[t]);
-          LD dot = 0;
-          for (int i = 0; i < d; ++i) dot += nrm[i] * static_cast<LD>(x[i]);
-          if (t == 0 || dot < lo) lo = dot;
-          if (t == 0 || dot > hi) hi = dot;
-        }
+        long_double_spread(gv, m, d, nrm, &lo, &hi);
         if (m > d && hi - lo > static_cast<LD>(tol) / 4) {
           LD mean[detail::kHullMaxDim] = {};
           for (int t = 0; t < m; ++t) {
@@ -519,13 +507,7 @@ class QuickhullWorkspace {
           for (int i = 0; i < d; ++i) nn += nrm[i] * nrm[i];
           nn = 1 / std::sqrt(nn);
           for (int i = 0; i < d; ++i) nrm[i] *= nn;
-          for (int t = 0; t < m; ++t) {
-            const Real* x = engine_.point(gv[t]);
-            LD dot = 0;
-            for (int i = 0; i < d; ++i) dot += nrm[i] * static_cast<LD>(x[i]);
-            if (t == 0 || dot < lo) lo = dot;
-            if (t == 0 || dot > hi) hi = dot;
-          }
+          long_double_spread(gv, m, d, nrm, &lo, &hi);
         }
         LD side = 0;
         for (int i = 0; i < d; ++i) side += nrm[i] * static_cast<LD>(c[i]);
@@ -759,8 +741,17 @@ class QuickhullWorkspace {
     (void)k;
     int sub[detail::kHullMaxDim];
     select_subset(pts, d + 1, d, sub);
-    LD a[detail::kHullMaxDim * detail::kHullMaxDim];
     LD nrm[detail::kHullMaxDim];
+    long_double_normal(sub, d, nrm);
+    LD lo = 0, hi = 0;
+    long_double_spread(pts, d + 1, d, nrm, &lo, &hi);
+    return hi - lo <= static_cast<LD>(tol);
+  }
+
+  /// Unit normal (long double Householder QR) of the hyperplane through the d points `sub`.
+  void long_double_normal(const int* sub, int d, long double* nrm) const {
+    using LD = long double;
+    LD a[detail::kHullMaxDim * detail::kHullMaxDim];
     const Real* x0 = engine_.point(sub[0]);
     for (int j = 1; j < d; ++j) {
       const Real* xj = engine_.point(sub[j]);
@@ -768,15 +759,18 @@ class QuickhullWorkspace {
         a[(j - 1) * d + i] = static_cast<LD>(xj[i]) - static_cast<LD>(x0[i]);
     }
     detail::householder_null_vector(a, d, nrm);
-    LD lo = 0, hi = 0;
-    for (int j = 0; j <= d; ++j) {
-      const Real* x = engine_.point(pts[j]);
-      LD dot = 0;
-      for (int i = 0; i < d; ++i) dot += nrm[i] * static_cast<LD>(x[i]);
-      if (j == 0 || dot < lo) lo = dot;
-      if (j == 0 || dot > hi) hi = dot;
+  }
+
+  /// Range [lo, hi] of nrmᵀx (long double) over the m points `idx`.
+  void long_double_spread(const int* idx, int m, int d, const long double* nrm, long double* lo,
+                          long double* hi) const {
+    for (int t = 0; t < m; ++t) {
+      const Real* x = engine_.point(idx[t]);
+      long double dot = 0;
+      for (int i = 0; i < d; ++i) dot += nrm[i] * static_cast<long double>(x[i]);
+      if (t == 0 || dot < *lo) *lo = dot;
+      if (t == 0 || dot > *hi) *hi = dot;
     }
-    return hi - lo <= static_cast<LD>(tol);
   }
 
   /// Greedy max-volume choice of d of the m group vertices gv (pivoted Gram–Schmidt with

@@ -6,16 +6,57 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <vector>
 
 // Small dense kernels of the Quickhull (no heap, dimension <= kHullMaxDim): Householder null
 // vectors of facet simplices, streamed QR + SVD plane fits, greedy affine pivoting (a column-
-// pivoted Gram-Schmidt QR) and determinants.
+// pivoted Gram-Schmidt QR), determinants, and the point loading and extent shared by the two
+// hull engines (quickhull_engine.hpp, origin_query_engine.hpp).
 
 namespace graspkit {
 namespace detail {
 
 /// Largest dimension supported at run time (Eigen::Dynamic hulls).
 inline constexpr int kHullMaxDim = 8;
+
+/// Copies the d x n points (any Eigen expression, one point per column) into `pts` as doubles,
+/// column after column (point j at pts[j*d .. j*d+d-1]).
+template <typename Derived>
+inline void load_hull_points(const Eigen::MatrixBase<Derived>& points, std::vector<double>& pts) {
+  const Eigen::Index d = points.rows(), n = points.cols();
+  pts.resize(static_cast<std::size_t>(d) * static_cast<std::size_t>(n));
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = 0; i < d; ++i)
+      pts[static_cast<std::size_t>(j * d + i)] = static_cast<double>(points(i, j));
+}
+
+/// Extent of d x n packed points: max |x_ij| and the radius of the bounding box (half its
+/// diagonal); both 0 for n = 0.
+inline void hull_point_extent(const double* pts, int d, int n, double* maxabs, double* radius) {
+  double ma = 0, r2 = 0;
+  for (int i = 0; i < d; ++i) {
+    double lo = 0, hi = 0;
+    for (int j = 0; j < n; ++j) {
+      const double v = pts[static_cast<std::size_t>(j) * d + i];
+      if (j == 0 || v < lo) lo = v;
+      if (j == 0 || v > hi) hi = v;
+    }
+    ma = std::max(ma, std::max(std::abs(lo), std::abs(hi)));
+    r2 += 0.25 * (hi - lo) * (hi - lo);
+  }
+  *maxabs = ma;
+  *radius = std::sqrt(r2);
+}
+
+/// Centroid of the d + 1 points `simplex` (indices into packed d-dimensional points): a point
+/// strictly inside a non-degenerate simplex, used to orient facet normals outward.
+inline void simplex_centroid(const double* pts, int d, const int* simplex, double* out) {
+  for (int i = 0; i < d; ++i) {
+    double s = 0;
+    for (int k = 0; k <= d; ++k) s += pts[static_cast<std::size_t>(simplex[k]) * d + i];
+    out[i] = s / static_cast<double>(d + 1);
+  }
+}
 
 /// Unit vector orthogonal to the m = d-1 columns of `a` (d x m, column-major, leading dimension
 /// d), computed by Householder QR: the last column of Q. Backward stable; the columns are

@@ -64,25 +64,8 @@ class OriginQueryEngine {
   void load(const Eigen::MatrixBase<Derived>& points) {
     d_ = static_cast<int>(points.rows());
     n_ = static_cast<int>(points.cols());
-    const int d = dim();
-    pts_.resize(static_cast<std::size_t>(d) * static_cast<std::size_t>(n_));
-    for (int j = 0; j < n_; ++j)
-      for (int i = 0; i < d; ++i)
-        pts_[static_cast<std::size_t>(j) * d + i] = static_cast<Real>(points(i, j));
-    Real ma = 0, r2 = 0;
-    for (int i = 0; i < d; ++i) {
-      Real lo = 0, hi = 0;
-      for (int j = 0; j < n_; ++j) {
-        const Real x = pts_[static_cast<std::size_t>(j) * d + i];
-        if (j == 0 || x < lo) lo = x;
-        if (j == 0 || x > hi) hi = x;
-      }
-      ma = std::max(ma, std::max(std::abs(lo), std::abs(hi)));
-      r2 += 0.25 * (hi - lo) * (hi - lo);
-    }
-    maxabs_ = ma;
-    radius_ = std::sqrt(r2);
-
+    load_hull_points(points, pts_);
+    hull_point_extent(pts_.data(), dim(), n_, &maxabs_, &radius_);
     used_.assign(static_cast<std::size_t>(n_), 0);
   }
 
@@ -112,11 +95,7 @@ class OriginQueryEngine {
     exact_keys_ = d > 2 && static_cast<long long>(n_) < (1LL << bits) - 1;
     key_bits_ = bits;
     std::fill(used_.begin(), used_.end(), static_cast<unsigned char>(0));
-    for (int i = 0; i < d; ++i) {
-      Real s = 0;
-      for (int k = 0; k <= d; ++k) s += point(simplex[k])[i];
-      interior_[i] = s / static_cast<Real>(d + 1);
-    }
+    simplex_centroid(pts_.data(), d, simplex, interior_);
     for (int k = 0; k <= d; ++k) used_[static_cast<std::size_t>(simplex[k])] = 1;
     // Facet k omits simplex[k]; across vertex simplex[j] lies facet j.
     for (int k = 0; k <= d; ++k) {

@@ -42,11 +42,7 @@ class QuickhullEngine {
   void load(const Eigen::MatrixBase<Derived>& points) {
     d_ = static_cast<int>(points.rows());
     n_ = static_cast<int>(points.cols());
-    const int d = dim();
-    pts_.resize(static_cast<std::size_t>(d) * n_);
-    for (int j = 0; j < n_; ++j)
-      for (int i = 0; i < d; ++i)
-        pts_[static_cast<std::size_t>(j) * d + i] = static_cast<Real>(points(i, j));
+    load_hull_points(points, pts_);
   }
 
   /// Loads already-converted coordinates (d x n, column-major).
@@ -59,27 +55,12 @@ class QuickhullEngine {
 
   /// max |x_ij| and the radius of the bounding box (half its diagonal).
   void extent(Real* maxabs, Real* radius) const {
-    const int d = dim();
-    Real ma = 0, r2 = 0;
-    for (int i = 0; i < d; ++i) {
-      Real lo = 0, hi = 0;
-      for (int j = 0; j < n_; ++j) {
-        const Real v = pts_[static_cast<std::size_t>(j) * d + i];
-        if (j == 0 || v < lo) lo = v;
-        if (j == 0 || v > hi) hi = v;
-      }
-      ma = std::max(ma, std::max(std::abs(lo), std::abs(hi)));
-      r2 += 0.25 * (hi - lo) * (hi - lo);
-    }
-    *maxabs = ma;
-    *radius = std::sqrt(r2);
+    hull_point_extent(pts_.data(), dim(), n_, maxabs, radius);
   }
 
   /// Affine rank by greedy pivoting; fills pivots() and basis().
   int compute_rank(Real tol) {
-    const int d = dim();
-    rank_ = greedy_affine_pivots(pts_.data(), d, n_, tol, pivots_, basis_);
-    (void)d;
+    rank_ = greedy_affine_pivots(pts_.data(), dim(), n_, tol, pivots_, basis_);
     return rank_;
   }
   const int* pivots() const { return pivots_; }
@@ -97,11 +78,7 @@ class QuickhullEngine {
     stamp_ = 0;
     skipped_ = 0;
     requeued_ = 0;
-    for (int i = 0; i < d; ++i) {
-      Real s = 0;
-      for (int k = 0; k <= d; ++k) s += point(pivots_[k])[i];
-      interior_[i] = s / static_cast<Real>(d + 1);
-    }
+    simplex_centroid(pts_.data(), d, pivots_, interior_);
     // Initial simplex: facet k omits pivot k; its neighbour across pivot j is facet j.
     for (int k = 0; k <= d; ++k) {
       const int f = alloc_facet();
@@ -188,42 +165,6 @@ class QuickhullEngine {
     for (int i = 0; i < d; ++i) s += n[i] * x[i];
     return s;
   }
-
-  // ---- incremental interface used by the origin query ----
-  /// Builds only the initial simplex from the given d+1 point indices (no outside sets).
-  void init_simplex(const int* simplex, Real tol) {
-    tol_ = tol;
-    set_rotate_tol();
-    const int d = dim();
-    clear_facets();
-    pnext_.assign(static_cast<std::size_t>(n_), -1);
-    vstamp_.assign(static_cast<std::size_t>(n_), 0);
-    stamp_ = 0;
-    requeued_ = 0;
-    for (int k = 0; k <= d; ++k) pivots_[k] = simplex[k];
-    for (int i = 0; i < d; ++i) {
-      Real s = 0;
-      for (int k = 0; k <= d; ++k) s += point(pivots_[k])[i];
-      interior_[i] = s / static_cast<Real>(d + 1);
-    }
-    for (int k = 0; k <= d; ++k) {
-      const int f = alloc_facet();
-      int* v = mverts(f);
-      int* nb = mnbrs(f);
-      int c = 0;
-      for (int j = 0; j <= d; ++j) {
-        if (j == k) continue;
-        v[c] = pivots_[j];
-        nb[c] = j;
-        ++c;
-      }
-      compute_plane(f);
-    }
-  }
-  /// Adds point p seen from facet f0 (no outside-set bookkeeping is needed by the caller).
-  bool insert_point(int p, int f0) { return try_insert(p, f0); }
-  /// Facets created by the last successful insertion.
-  const std::vector<int>& new_facets() const { return newf_; }
 
  private:
   struct Horizon {
