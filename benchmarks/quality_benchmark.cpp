@@ -12,6 +12,7 @@
 #include "graspkit/quality/batch.hpp"
 #include "graspkit/quality/ferrari_canny.hpp"
 #include "graspkit/quality/force_closure.hpp"
+#include "support/grasp_sets.hpp"
 #include "support/point_sets.hpp"
 #include "support/qhull_oracle.hpp"
 
@@ -28,19 +29,7 @@ graspkit::Matrix6X<double> make_case(int c) {
     std::mt19937 rng{kSeed + static_cast<unsigned>(c)};
     return graspkit::test::sphere_points(6, c, rng);
   }
-  if (c == 0) {
-    graspkit::ContactModel<double> model;
-    model.type = graspkit::ContactType::kSoftFinger;
-    model.soft_model = graspkit::SoftFingerModel::kDexNet;
-    graspkit::TorqueOptions<double> torque;
-    torque.convention = graspkit::TorqueConvention::kMultiplyByScaling;
-    torque.torque_scale = 1000;
-    Eigen::Matrix3Xd p(3, 2);
-    p << 0.025, -0.025, 0, 0, 0, 0;
-    Eigen::Matrix3Xd n(3, 2);
-    n << -1, 1, 0, 0, 0, 0;
-    return graspkit::contact_wrenches(p, n, model, torque);
-  }
+  if (c == 0) return graspkit::test::dexnet_two_finger_wrenches();
   std::mt19937 rng{kSeed + static_cast<unsigned>(c)};
   graspkit::ContactModel<double> model;
   graspkit::TorqueOptions<double> torque;

@@ -6,12 +6,12 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <random>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "graspkit/mechanics/friction_cone.hpp"
 #include "support/eigen_compare.hpp"
+#include "support/expect_invalid.hpp"
 #include "support/qhull_oracle.hpp"
 
 namespace graspkit {
@@ -22,15 +22,7 @@ using ::testing::HasSubstr;
 constexpr unsigned kSeed = 4242;
 constexpr double kPi = 3.14159265358979323846;
 
-template <typename F>
-std::string invalid_argument_message(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "<no std::invalid_argument thrown>";
-}
+using graspkit::test::invalid_argument_message;
 
 template <typename Scalar>
 Scalar tol() {

@@ -5,10 +5,10 @@
 
 #include <cmath>
 #include <random>
-#include <stdexcept>
 #include <string>
 
 #include "support/eigen_compare.hpp"
+#include "support/expect_invalid.hpp"
 
 namespace graspkit {
 namespace {
@@ -18,15 +18,7 @@ using ::testing::HasSubstr;
 constexpr unsigned kSeed = 20260613;
 constexpr double kPi = 3.14159265358979323846;
 
-template <typename F>
-std::string invalid_argument_message(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "<no std::invalid_argument thrown>";
-}
+using graspkit::test::invalid_argument_message;
 
 template <typename Scalar>
 Scalar tol() {

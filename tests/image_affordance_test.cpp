@@ -5,33 +5,24 @@
 #include <cmath>
 #include <limits>
 #include <random>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "graspkit/image/affordance.hpp"
 #include "graspkit/mechanics/contact_wrenches.hpp"
 #include "graspkit/quality/ferrari_canny.hpp"
+#include "support/expect_invalid.hpp"
 #include "support/synthetic_scenes.hpp"
 
 namespace {
 
 using graspkit::GraspStatus;
-using ::testing::HasSubstr;
 namespace syn = graspkit::synthetic;
 constexpr unsigned kSeed = 777;
 constexpr double kPi = 3.14159265358979323846;
 using Maps = std::vector<graspkit::ImageX<double>>;
 
-template <typename F>
-void expect_invalid(F&& f, const std::string& text) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception, expected: " << text;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr(text));
-  }
-}
+using graspkit::test::expect_invalid;
 
 Maps empty_maps(int w, int h) {
   Maps m(16, graspkit::ImageX<double>::Zero(h, 3 * w));

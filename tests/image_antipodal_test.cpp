@@ -5,30 +5,21 @@
 #include <cmath>
 #include <limits>
 #include <random>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "graspkit/image/antipodal.hpp"
+#include "support/expect_invalid.hpp"
 #include "support/synthetic_scenes.hpp"
 
 namespace {
 
 using graspkit::GraspStatus;
-using ::testing::HasSubstr;
 namespace syn = graspkit::synthetic;
 constexpr unsigned kSeed = 424242;
 constexpr double kPi = 3.14159265358979323846;
 
-template <typename F>
-void expect_invalid(F&& f, const std::string& text) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception, expected: " << text;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr(text));
-  }
-}
+using graspkit::test::expect_invalid;
 
 template <typename Scalar>
 class Antipodal : public ::testing::Test {};

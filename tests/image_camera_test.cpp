@@ -6,29 +6,20 @@
 #include <cstdint>
 #include <limits>
 #include <random>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "graspkit/image/camera.hpp"
+#include "support/expect_invalid.hpp"
 
 namespace {
 
 using graspkit::CameraIntrinsics;
 using graspkit::ImageX;
-using ::testing::HasSubstr;
 
 constexpr unsigned kSeed = 20260614;
 
-template <typename F>
-void expect_invalid(F&& f, const std::string& text) {
-  try {
-    f();
-    ADD_FAILURE() << "no std::invalid_argument thrown, expected: " << text;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr(text));
-  }
-}
+using graspkit::test::expect_invalid;
 
 template <typename Scalar>
 class ImageCameraTyped : public ::testing::Test {};

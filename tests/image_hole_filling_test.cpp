@@ -7,29 +7,20 @@
 #include <cstdint>
 #include <limits>
 #include <random>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "graspkit/image/hole_filling.hpp"
 #include "graspkit/image/morphology.hpp"
+#include "support/expect_invalid.hpp"
 
 namespace {
 
 using graspkit::ImageX;
-using ::testing::HasSubstr;
 
 constexpr unsigned kSeed = 20260616;
 
-template <typename F>
-void expect_invalid(F&& f, const std::string& text) {
-  try {
-    f();
-    ADD_FAILURE() << "no std::invalid_argument thrown, expected: " << text;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr(text));
-  }
-}
+using graspkit::test::expect_invalid;
 
 // ---------------------------------------------------------------- morphology vs brute force
 template <typename Scalar>

@@ -8,30 +8,21 @@
 #include <cstdint>
 #include <limits>
 #include <random>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "graspkit/image/depth_jet.hpp"
+#include "support/expect_invalid.hpp"
 
 namespace {
 
 using graspkit::ImageX;
 using graspkit::JetMode;
 using graspkit::JetOptions;
-using ::testing::HasSubstr;
 
 constexpr unsigned kSeed = 20260615;
 
-template <typename F>
-void expect_invalid(F&& f, const std::string& text) {
-  try {
-    f();
-    ADD_FAILURE() << "no std::invalid_argument thrown, expected: " << text;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr(text));
-  }
-}
+using graspkit::test::expect_invalid;
 
 // OpenCV 4.6 COLORMAP_JET from its published description (peers.md): the ideal jet sampled at
 // i / 255, times 255, rounded half to even; 255 J(i / 255) is a multiple of 1/2 exactly

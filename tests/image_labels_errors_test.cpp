@@ -6,13 +6,12 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
-#include <functional>
 #include <limits>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "graspkit/image/labels.hpp"
+#include "support/expect_invalid.hpp"
 
 namespace {
 
@@ -20,21 +19,11 @@ using graspkit::ImageGrasp;
 using graspkit::ImageGraspd;
 using graspkit::ImageX;
 using graspkit::LabelOptions;
-using ::testing::HasSubstr;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-void expect_invalid(const std::function<void()>& f, const std::string& text) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception, expected: " << text;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr(text));
-  } catch (...) {
-    ADD_FAILURE() << "wrong exception type, expected invalid_argument: " << text;
-  }
-}
+using graspkit::test::expect_invalid;
 
 ImageGraspd grasp(double cu, double cv, double angle, double width) {
   ImageGraspd g;

@@ -9,27 +9,18 @@
 #include <cstdint>
 #include <limits>
 #include <random>
-#include <stdexcept>
 #include <string>
 
 #include "graspkit/image/normals.hpp"
+#include "support/expect_invalid.hpp"
 #include "support/synthetic_scenes.hpp"
 
 namespace {
 
-using ::testing::HasSubstr;
 namespace syn = graspkit::synthetic;
 constexpr unsigned kSeed = 20261213;
 
-template <typename F>
-void expect_invalid(F&& f, const std::string& text) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception, expected: " << text;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr(text));
-  }
-}
+using graspkit::test::expect_invalid;
 
 template <typename Scalar>
 class ImageNormals : public ::testing::Test {

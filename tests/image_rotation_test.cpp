@@ -7,30 +7,21 @@
 #include <cstdint>
 #include <limits>
 #include <random>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "graspkit/image/rotation.hpp"
+#include "support/expect_invalid.hpp"
 
 namespace {
 
 using graspkit::ImageX;
 using graspkit::Interpolation;
-using ::testing::HasSubstr;
 
 constexpr unsigned kSeed = 20260613;
 constexpr double kPi = 3.14159265358979323846;
 
-template <typename F>
-void expect_invalid(F&& f, const std::string& text) {
-  try {
-    f();
-    ADD_FAILURE() << "no std::invalid_argument thrown, expected: " << text;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr(text));
-  }
-}
+using graspkit::test::expect_invalid;
 
 // Bitwise equality that treats NaN == NaN.
 template <typename Scalar>

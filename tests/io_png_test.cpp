@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <functional>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -18,11 +17,11 @@
 #include "graspkit/image/depth_jet.hpp"
 #include "graspkit/image/labels.hpp"
 #include "graspkit/io/png.hpp"
+#include "support/expect_invalid.hpp"
 
 namespace {
 
 using graspkit::ImageX;
-using ::testing::HasSubstr;
 
 constexpr unsigned kSeed = 4242u;
 
@@ -53,17 +52,7 @@ std::vector<std::uint8_t> flat(const ImageX<std::uint8_t>& m) {
   return std::vector<std::uint8_t>(m.data(), m.data() + m.size());
 }
 
-template <typename E>
-void expect_throw_with(const std::function<void()>& f, const std::string& text) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception, expected: " << text;
-  } catch (const E& e) {
-    EXPECT_THAT(e.what(), HasSubstr(text));
-  } catch (...) {
-    ADD_FAILURE() << "wrong exception type for: " << text;
-  }
-}
+using graspkit::test::expect_throw_with;
 
 ImageX<std::uint8_t> random_bytes(Eigen::Index rows, Eigen::Index cols, std::mt19937& rng) {
   std::uniform_int_distribution<int> d(0, 255);

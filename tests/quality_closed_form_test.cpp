@@ -5,7 +5,6 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 #include <string>
 
 #include "graspkit/mechanics/contact_wrenches.hpp"
@@ -13,6 +12,8 @@
 #include "graspkit/quality/ferrari_canny.hpp"
 #include "graspkit/quality/force_closure.hpp"
 #include "graspkit/quality/gws_volume.hpp"
+#include "support/expect_invalid.hpp"
+#include "support/grasp_sets.hpp"
 #include "support/point_sets.hpp"
 #include "support/qhull_oracle.hpp"
 
@@ -22,15 +23,7 @@ using graspkit::QualityAlgorithm;
 using graspkit::QualityStatus;
 using ::testing::HasSubstr;
 
-template <typename F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "<no std::invalid_argument>";
-}
+using graspkit::test::invalid_argument_message;
 
 const QualityAlgorithm kAlgorithms[] = {QualityAlgorithm::kAuto, QualityAlgorithm::kFullHull,
                                         QualityAlgorithm::kExpansion};
@@ -211,22 +204,13 @@ TEST(QualityClosedForm, TwoHardFingersLowerDimensional) {
 TEST(QualityClosedForm, DexNetModeReproducesDexNetEpsilon) {
   // Dex-Net: two soft contacts at x = ±0.025 m, inward normals ∓x, μ 0.5, 8 edges, r = 0.005,
   // torque_scaling 1000 → ε = 0.039098631 (Dex-Net, cvxopt abstol 1e-7); exact 0.0390986298.
-  graspkit::ContactModel<double> model;
-  model.type = graspkit::ContactType::kSoftFinger;
-  model.soft_model = graspkit::SoftFingerModel::kDexNet;
+  graspkit::ContactModel<double> model = graspkit::test::dexnet_soft_finger_model();
   model.friction = 0.5;
   model.num_edges = 8;
   model.finger_radius = 0.005;
   model.tangent_rule = graspkit::TangentBasisRule::kReferenceDirection;
   model.tangent_reference = Eigen::Vector3d::UnitX();
-  graspkit::TorqueOptions<double> torque;
-  torque.convention = graspkit::TorqueConvention::kMultiplyByScaling;
-  torque.torque_scale = 1000;
-  Eigen::Matrix3Xd p(3, 2);
-  p << 0.025, -0.025, 0, 0, 0, 0;
-  Eigen::Matrix3Xd n(3, 2);
-  n << -1, 1, 0, 0, 0, 0;
-  const auto W = graspkit::contact_wrenches(p, n, model, torque);
+  const auto W = graspkit::test::dexnet_two_finger_wrenches(model);
   ASSERT_EQ(W.cols(), 20);
   for (auto alg : kAlgorithms) {
     graspkit::QualityOptions<double> o;
@@ -242,7 +226,7 @@ TEST(QualityClosedForm, DexNetModeReproducesDexNetEpsilon) {
               0.0390986298, 5e-10);
   // Without torsion columns (hard fingers) the same grasp is rank 5.
   model.type = graspkit::ContactType::kHardFinger;
-  EXPECT_EQ(graspkit::ferrari_canny(graspkit::contact_wrenches(p, n, model, torque)).status,
+  EXPECT_EQ(graspkit::ferrari_canny(graspkit::test::dexnet_two_finger_wrenches(model)).status,
             QualityStatus::kLowerDimensional);
 }
 
@@ -259,12 +243,8 @@ TEST(QualityClosedForm, DexNetModeInFloat) {
 
 TEST(QualityClosedForm, DexNetTorsionColumnsPutTheOriginOnTheBoundary) {
   // One soft finger: origin in the hull (torsion ±) but on its boundary → not force closure.
-  graspkit::ContactModel<double> model;
-  model.type = graspkit::ContactType::kSoftFinger;
-  model.soft_model = graspkit::SoftFingerModel::kDexNet;
-  graspkit::TorqueOptions<double> torque;
-  torque.convention = graspkit::TorqueConvention::kMultiplyByScaling;
-  torque.torque_scale = 1000;
+  const graspkit::ContactModel<double> model = graspkit::test::dexnet_soft_finger_model();
+  const graspkit::TorqueOptions<double> torque = graspkit::test::dexnet_torque_options();
   Eigen::Matrix3Xd p(3, 3);
   p << 0.025, 0.0, -0.02, 0, 0.025, 0.0, 0, 0, 0.01;
   Eigen::Matrix3Xd n(3, 3);
@@ -310,35 +290,35 @@ TEST(QualityClosedForm, WrenchSpaceOverloadsL1AndLinf) {
 TEST(QualityBadInput, MessagesNameFunctionAndValue) {
   graspkit::Matrix6X<double> W = graspkit::test::dexnet_two_soft_fingers();
   W(3, 5) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THAT(message_of([&] { (void)graspkit::ferrari_canny(W); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)graspkit::ferrari_canny(W); }),
               HasSubstr("graspkit::ferrari_canny: W has a non-finite entry at (3, 5) = nan"));
-  EXPECT_THAT(message_of([&] { (void)graspkit::is_force_closure(W); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)graspkit::is_force_closure(W); }),
               HasSubstr("graspkit::is_force_closure: W has a non-finite entry at (3, 5)"));
   W(3, 5) = std::numeric_limits<double>::infinity();
-  EXPECT_THAT(message_of([&] { (void)graspkit::gws_volume(W); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)graspkit::gws_volume(W); }),
               HasSubstr("graspkit::gws_volume: W has a non-finite entry at (3, 5) = inf"));
   const Eigen::MatrixXd seven = Eigen::MatrixXd::Ones(7, 10);
-  EXPECT_THAT(message_of([&] { (void)graspkit::ferrari_canny(seven); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)graspkit::ferrari_canny(seven); }),
               HasSubstr("graspkit::ferrari_canny: W must have 2 to 6 rows (the wrench "
                         "dimension), got 7"));
   const Eigen::MatrixXd one = Eigen::MatrixXd::Ones(1, 10);
-  EXPECT_THAT(message_of([&] { (void)graspkit::is_force_closure(one); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)graspkit::is_force_closure(one); }),
               HasSubstr("W must have 2 to 6 rows (the wrench dimension), got 1"));
   const graspkit::Matrix6X<double> empty(6, 0);
-  EXPECT_THAT(message_of([&] { (void)graspkit::ferrari_canny(empty); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)graspkit::ferrari_canny(empty); }),
               HasSubstr("graspkit::ferrari_canny: W is empty (6 x 0)"));
   graspkit::QualityOptions<double> o;
   o.relative_tolerance = -1e-3;
   const auto good = graspkit::test::dexnet_two_soft_fingers();
-  EXPECT_THAT(message_of([&] { (void)graspkit::ferrari_canny(good, o); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)graspkit::ferrari_canny(good, o); }),
               HasSubstr("options.relative_tolerance must be finite and >= 0, got -0.001"));
   o.relative_tolerance = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THAT(message_of([&] { (void)graspkit::is_force_closure(good, o); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)graspkit::is_force_closure(good, o); }),
               HasSubstr("options.relative_tolerance must be finite and >= 0, got nan"));
   graspkit::QualityOptions<float> of;
   of.algorithm = static_cast<QualityAlgorithm>(42);
   const graspkit::Matrix6X<float> gf = good.cast<float>();
-  EXPECT_THAT(message_of([&] { (void)graspkit::ferrari_canny(gf, of); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)graspkit::ferrari_canny(gf, of); }),
               HasSubstr("options.algorithm is not a QualityAlgorithm value: 42"));
 }
 

@@ -4,12 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <random>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "graspkit/mechanics/contact_wrenches.hpp"
 #include "support/eigen_compare.hpp"
+#include "support/expect_invalid.hpp"
 #include "support/qhull_oracle.hpp"
 
 namespace graspkit {
@@ -19,15 +19,7 @@ using ::testing::HasSubstr;
 
 constexpr unsigned kSeed = 99;
 
-template <typename F>
-std::string invalid_argument_message(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "<no std::invalid_argument thrown>";
-}
+using graspkit::test::invalid_argument_message;
 
 template <typename Scalar>
 Scalar tol() {

@@ -318,7 +318,7 @@ struct AntipodalContext {
   const Scalar* data;   ///< depth.data()
   Eigen::Index stride;  ///< depth.outerStride()
   Scalar cols, rows;    ///< image size as Scalar
-  /// Every pixel index iv·stride + iu is < 2^24 (exact in float: the SSE2 march).
+  /// Every pixel index iv·stride + iu is < 2^24 (exact in float: the SIMD march).
   bool float_index = false;
   bool avx2 = false;  ///< the CPU has AVX2 (the float march dispatches to it)
   /// Optional per-call cache of contact normals (nullptr: computed at every contact).
@@ -367,125 +367,82 @@ struct JawResult {
 };
 
 #if defined(__SSE2__)
-/// The inside-image march of march_jaw() for float, 4 samples per block: the t sequence is the
-/// scalar one (t ← t − step, clamped at 0, serial), the positions the same expressions
-/// (cu + t·su) + ½ rounded by truncation, the pixel index iv·stride + iu evaluated exactly in
-/// float (cx.float_index: every index < 2^24), then 4 loads and one vector object test
-/// (0 < z < z_bg − threshold; NaN fails). The first object sample of the block in t order is the
-/// scalar loop's first object sample, so the contact (bisection) is identical.
-template <typename Contact>
-[[nodiscard]] JawResult<float> march_inside_sse2(const AntipodalContext<float>& cx, float cu,
-                                                 float cv, float su, float sv, float length,
-                                                 Contact&& contact) {
-  const float step = cx.options->step;
-  const __m128 vcu = _mm_set1_ps(cu), vcv = _mm_set1_ps(cv);
-  const __m128 vsu = _mm_set1_ps(su), vsv = _mm_set1_ps(sv), half = _mm_set1_ps(0.5f);
-  const __m128 stride = _mm_set1_ps(static_cast<float>(cx.stride));
-  const __m128 ob = _mm_set1_ps(cx.object_below), zero = _mm_setzero_ps();
-  const float* data = cx.data;
-  float t = length, t_prev = length;
-  // t ← max(t − step, 0) as the scalar loop (once t = 0 it stays 0: lanes after the last sample
-  // repeat it, so the first hit is always a real sample).
-  auto next = [step](float x) { return x - step < 0 ? 0.0f : x - step; };
-  // With an integer step and length < 2^22 every t = length − k·step is exact, so the sequence
-  // is max(length − k·step, 0) (vector, no serial chain); otherwise the serial recurrence.
-  const bool integer_step = step == std::floor(step) && length < 4194304.0f;
-  const __m128 vlength = _mm_set1_ps(length), vstep4 = _mm_set1_ps(4 * step);
-  __m128 vks = _mm_mul_ps(_mm_setr_ps(0, 1, 2, 3), _mm_set1_ps(step));
-  for (;;) {
-    __m128 vt;
-    float t0, t3;
-    if (integer_step) {
-      vt = _mm_max_ps(_mm_sub_ps(vlength, vks), zero);
-      vks = _mm_add_ps(vks, vstep4);
-      t0 = _mm_cvtss_f32(vt);
-      t3 = _mm_cvtss_f32(_mm_shuffle_ps(vt, vt, 0xFF));
-    } else {
-      t0 = t;
-      const float t1 = t0 == 0 ? t0 : next(t0), t2 = t1 == 0 ? t1 : next(t1);
-      t3 = t2 == 0 ? t2 : next(t2);
-      vt = _mm_setr_ps(t0, t1, t2, t3);
-    }
-    const __m128 pu = _mm_add_ps(_mm_add_ps(vcu, _mm_mul_ps(vt, vsu)), half);
-    const __m128 pv = _mm_add_ps(_mm_add_ps(vcv, _mm_mul_ps(vt, vsv)), half);
-    const __m128i iu = _mm_cvttps_epi32(pu), iv = _mm_cvttps_epi32(pv);
-    const __m128 fi =
-        _mm_add_ps(_mm_mul_ps(_mm_cvtepi32_ps(iv), stride), _mm_cvtepi32_ps(iu));  // exact
-    const __m128i idx = _mm_cvttps_epi32(fi);
-    const int i0 = _mm_cvtsi128_si32(idx);
-    const int i1 = _mm_cvtsi128_si32(_mm_shuffle_epi32(idx, 0x55));
-    const int i2 = _mm_cvtsi128_si32(_mm_shuffle_epi32(idx, 0xAA));
-    const int i3 = _mm_cvtsi128_si32(_mm_shuffle_epi32(idx, 0xFF));
-    const __m128 z = _mm_setr_ps(data[i0], data[i1], data[i2], data[i3]);
-    const int hit = _mm_movemask_ps(_mm_and_ps(_mm_cmplt_ps(z, ob), _mm_cmplt_ps(zero, z)));
-    if (hit != 0) {
-      const int k = __builtin_ctz(static_cast<unsigned>(hit));
-      if (k == 0 && t0 == length) {
-        JawResult<float> r;
-        r.outcome = JawOutcome::kStartsOnObject;
-        return r;
-      }
-      alignas(16) float ts[4];
-      alignas(16) std::int32_t us[4], vs[4];
-      _mm_store_ps(ts, vt);
-      _mm_store_si128(reinterpret_cast<__m128i*>(us), iu);
-      _mm_store_si128(reinterpret_cast<__m128i*>(vs), iv);
-      return contact(ts[k], k > 0 ? ts[k - 1] : t_prev, Eigen::Index(us[k]), Eigen::Index(vs[k]),
-                     true);
-    }
-    if (t3 == 0) return JawResult<float>{};
-    t_prev = t3;
-    t = next(t3);
+/// The inside-image march of march_jaw() for float, S::kLanes samples per block (S: the SIMD
+/// traits of normals.hpp, Sse2Float or Avx2Float). The t sequence is the scalar one: with an
+/// integer step and length < 2^22 every t = length − k·step is exact, so the block is
+/// max(length − k·step, 0) (vector, no serial chain), otherwise the serial recurrence
+/// t ← max(t − step, 0) (once t = 0 it stays 0: lanes after the last sample repeat it, so the
+/// first hit is always a real sample). The positions are the same expressions (cu + t·su) + ½
+/// rounded by truncation, the pixel index iv·stride + iu is evaluated exactly in float
+/// (cx.float_index: every index < 2^24), then one load per lane (a gather) and one vector object
+/// test (0 < z < z_bg − threshold; NaN fails). The first object sample of the block in t order
+/// is the scalar loop's first object sample, so the contact (bisection) is identical. Written
+/// once as a macro for the reason given above GRASPKIT_DETAIL_FINISH_ROW_LANES in normals.hpp.
+#define GRASPKIT_DETAIL_MARCH_INSIDE_LANES(ATTRIBUTES, NAME)                                     \
+  template <typename S, typename Contact>                                                        \
+  [[nodiscard]] ATTRIBUTES JawResult<float> NAME(const AntipodalContext<float>& cx, float cu,    \
+                                                 float cv, float su, float sv, float length,     \
+                                                 Contact&& contact) {                            \
+    using Real = typename S::Real;                                                               \
+    using Int = typename S::Int;                                                                 \
+    constexpr int kLanes = S::kLanes;                                                            \
+    const float step = cx.options->step;                                                         \
+    const Real vcu = S::set1(cu), vcv = S::set1(cv);                                             \
+    const Real vsu = S::set1(su), vsv = S::set1(sv), half = S::set1(0.5f);                       \
+    const Real stride = S::set1(static_cast<float>(cx.stride));                                  \
+    const Real ob = S::set1(cx.object_below), zero = S::zero();                                  \
+    auto next = [step](float x) { return x - step < 0 ? 0.0f : x - step; };                      \
+    const bool integer_step = step == std::floor(step) && length < 4194304.0f;                   \
+    const Real vlength = S::set1(length), vstep = S::set1(kLanes * step);                        \
+    Real vks = S::mul(S::iota(), S::set1(step)); /* lane k: k * step */                          \
+    float t = length, t_prev = length;                                                           \
+    for (;;) {                                                                                   \
+      Real vt;                                                                                   \
+      float t_last; /* the block's last t: scalar on the serial chain */                         \
+      if (integer_step) {                                                                        \
+        vt = S::max(S::sub(vlength, vks), zero);                                                 \
+        vks = S::add(vks, vstep);                                                                \
+        t_last = S::last(vt);                                                                    \
+      } else {                                                                                   \
+        float lanes[kLanes];                                                                     \
+        lanes[0] = t;                                                                            \
+        for (int k = 1; k < kLanes; ++k)                                                         \
+          lanes[k] = lanes[k - 1] == 0 ? lanes[k - 1] : next(lanes[k - 1]);                      \
+        vt = S::set_lanes(lanes);                                                                \
+        t_last = lanes[kLanes - 1];                                                              \
+      }                                                                                          \
+      const Real pu = S::add(S::add(vcu, S::mul(vt, vsu)), half);                                \
+      const Real pv = S::add(S::add(vcv, S::mul(vt, vsv)), half);                                \
+      const Int iu = S::truncate(pu), iv = S::truncate(pv);                                      \
+      const Real fi = S::add(S::mul(S::to_real(iv), stride), S::to_real(iu)); /* exact < 2^24 */ \
+      const Real z = S::gather(cx.data, S::truncate(fi));                                        \
+      const int hit = S::movemask(S::bit_and(S::lt(z, ob), S::lt(zero, z)));                     \
+      if (hit != 0) {                                                                            \
+        alignas(32) float ts[kLanes];                                                            \
+        S::store(ts, vt);                                                                        \
+        const int k = __builtin_ctz(static_cast<unsigned>(hit));                                 \
+        if (k == 0 && ts[0] == length) {                                                         \
+          JawResult<float> r;                                                                    \
+          r.outcome = JawOutcome::kStartsOnObject;                                               \
+          return r;                                                                              \
+        }                                                                                        \
+        alignas(32) std::int32_t us[kLanes], vs[kLanes];                                         \
+        S::store(us, iu);                                                                        \
+        S::store(vs, iv);                                                                        \
+        return contact(ts[k], k > 0 ? ts[k - 1] : t_prev, Eigen::Index(us[k]),                   \
+                       Eigen::Index(vs[k]), true);                                               \
+      }                                                                                          \
+      if (t_last == 0) return JawResult<float>{};                                                \
+      t_prev = t_last;                                                                           \
+      t = next(t_last);                                                                          \
+    }                                                                                            \
   }
-}
-#endif
 
+GRASPKIT_DETAIL_MARCH_INSIDE_LANES(, march_inside_lanes)
 #if defined(GRASPKIT_NORMALS_AVX2_DISPATCH)
-/// march_inside_sse2() with 8 samples per block and an AVX2 gather, for an integer step and
-/// length < 2^22 (then t = max(length − k·step, 0) exactly): the same samples, positions,
-/// indices and object test, so the same first object sample.
-template <typename Contact>
-[[nodiscard]] __attribute__((target("avx2"))) JawResult<float> march_inside_avx2(
-    const AntipodalContext<float>& cx, float cu, float cv, float su, float sv, float length,
-    Contact&& contact) {
-  const float step = cx.options->step;
-  const __m256 vcu = _mm256_set1_ps(cu), vcv = _mm256_set1_ps(cv);
-  const __m256 vsu = _mm256_set1_ps(su), vsv = _mm256_set1_ps(sv), half = _mm256_set1_ps(0.5f);
-  const __m256 stride = _mm256_set1_ps(static_cast<float>(cx.stride));
-  const __m256 ob = _mm256_set1_ps(cx.object_below), zero = _mm256_setzero_ps();
-  const __m256 vlength = _mm256_set1_ps(length), vstep8 = _mm256_set1_ps(8 * step);
-  __m256 vks = _mm256_mul_ps(_mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7), _mm256_set1_ps(step));
-  float t_prev = length;
-  for (;;) {
-    const __m256 vt = _mm256_max_ps(_mm256_sub_ps(vlength, vks), zero);
-    vks = _mm256_add_ps(vks, vstep8);
-    const __m256 pu = _mm256_add_ps(_mm256_add_ps(vcu, _mm256_mul_ps(vt, vsu)), half);
-    const __m256 pv = _mm256_add_ps(_mm256_add_ps(vcv, _mm256_mul_ps(vt, vsv)), half);
-    const __m256i iu = _mm256_cvttps_epi32(pu), iv = _mm256_cvttps_epi32(pv);
-    const __m256 fi = _mm256_add_ps(_mm256_mul_ps(_mm256_cvtepi32_ps(iv), stride),
-                                    _mm256_cvtepi32_ps(iu));  // exact below 2^24
-    const __m256 z = _mm256_i32gather_ps(cx.data, _mm256_cvttps_epi32(fi), 4);
-    const int hit = _mm256_movemask_ps(
-        _mm256_and_ps(_mm256_cmp_ps(z, ob, _CMP_LT_OQ), _mm256_cmp_ps(zero, z, _CMP_LT_OQ)));
-    alignas(32) float ts[8];
-    _mm256_store_ps(ts, vt);
-    if (hit != 0) {
-      const int k = __builtin_ctz(static_cast<unsigned>(hit));
-      if (k == 0 && ts[0] == length) {
-        JawResult<float> r;
-        r.outcome = JawOutcome::kStartsOnObject;
-        return r;
-      }
-      alignas(32) std::int32_t us[8], vs[8];
-      _mm256_store_si256(reinterpret_cast<__m256i*>(us), iu);
-      _mm256_store_si256(reinterpret_cast<__m256i*>(vs), iv);
-      return contact(ts[k], k > 0 ? ts[k - 1] : t_prev, Eigen::Index(us[k]), Eigen::Index(vs[k]),
-                     true);
-    }
-    if (ts[7] == 0) return JawResult<float>{};
-    t_prev = ts[7];
-  }
-}
+GRASPKIT_DETAIL_MARCH_INSIDE_LANES(GRASPKIT_DETAIL_TARGET_AVX2, march_inside_lanes_avx2)
+#endif
+#undef GRASPKIT_DETAIL_MARCH_INSIDE_LANES
 #endif
 
 /// Jaw with side s = ∓1 starting at c + s L d, moving toward c: its first object sample
@@ -520,9 +477,9 @@ template <typename Scalar>
       if (cx.float_index) {
 #if defined(GRASPKIT_NORMALS_AVX2_DISPATCH)
         if (cx.avx2 && step == std::floor(step) && length < 4194304.0f)
-          return march_inside_avx2(cx, cu, cv, su, sv, length, contact);
+          return march_inside_lanes_avx2<Avx2Float>(cx, cu, cv, su, sv, length, contact);
 #endif
-        return march_inside_sse2(cx, cu, cv, su, sv, length, contact);
+        return march_inside_lanes<Sse2Float>(cx, cu, cv, su, sv, length, contact);
       }
     }
 #endif

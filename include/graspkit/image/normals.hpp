@@ -575,71 +575,226 @@ inline void box_rows(const Scalar* c, Eigen::Index ib, Eigen::Index ie, Eigen::I
     (defined(__x86_64__) || defined(__i386__))
 #define GRASPKIT_NORMALS_AVX2_DISPATCH 1
 
+/// Compiles a function for AVX2 (and AVX, SSE*), without FMA.
+#define GRASPKIT_DETAIL_TARGET_AVX2 __attribute__((target("avx2")))
+
 /// True when the CPU supports AVX2 (libgcc's CPU model, read per call: no state of ours).
 [[nodiscard]] inline bool cpu_has_avx2() noexcept { return __builtin_cpu_supports("avx2"); }
 
-__attribute__((target("avx2"))) inline void sobel_row_avx2(const float* r0, const float* r1,
-                                                           const float* r2, Eigen::Index w,
-                                                           float* gur, float* gvr) noexcept {
-  for (Eigen::Index u = 1; u + 1 < w; ++u) {
-    gur[u] =
-        ((r0[u + 1] - r0[u - 1]) + 2.0f * (r1[u + 1] - r1[u - 1]) + (r2[u + 1] - r2[u - 1])) / 8.0f;
-    gvr[u] = ((r2[u - 1] - r0[u - 1]) + 2.0f * (r2[u] - r0[u]) + (r2[u + 1] - r0[u + 1])) / 8.0f;
+/// sobel_row(), box_columns() and box_rows() for float, compiled for AVX2: `flatten` inlines the
+/// generic loop, which the compiler then vectorises with 8 lanes (the same IEEE operations per
+/// element, so the same values as the SSE2 and scalar builds of the loop).
+GRASPKIT_DETAIL_TARGET_AVX2 __attribute__((flatten)) inline void sobel_row_avx2(
+    const float* r0, const float* r1, const float* r2, Eigen::Index w, float* gur,
+    float* gvr) noexcept {
+  sobel_row(r0, r1, r2, w, gur, gvr);
+}
+
+GRASPKIT_DETAIL_TARGET_AVX2 __attribute__((flatten)) inline void box_columns_avx2(
+    const float* base, Eigen::Index first, Eigen::Index n, Eigen::Index w, float* out) noexcept {
+  box_columns(base, first, n, w, out);
+}
+
+GRASPKIT_DETAIL_TARGET_AVX2 __attribute__((flatten)) inline void box_rows_avx2(
+    const float* c, Eigen::Index ib, Eigen::Index ie, Eigen::Index r, float* out) noexcept {
+  box_rows(c, ib, ie, r, out);
+}
+#endif
+
+#if defined(__SSE2__)
+// Vector operations of one instruction set, for the kernels written once for every vector width
+// (finish_row_lanes() below, march_inside_lanes() in antipodal.hpp). Each traits type has
+// Scalar, Real (kLanes lanes of Scalar) and element-wise IEEE operations, correctly rounded like
+// the scalar ones (no FMA): a kernel gives the same values with every traits type.
+
+/// SSE2, 4 floats (Int: 4 int32 lanes).
+struct Sse2Float {
+  using Scalar = float;
+  using Real = __m128;
+  using Int = __m128i;
+  static constexpr int kLanes = 4;
+  static Real load(const float* p) noexcept { return _mm_loadu_ps(p); }
+  static void store(float* p, Real x) noexcept { _mm_storeu_ps(p, x); }
+  static void store(std::int32_t* p, Int x) noexcept {
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(p), x);
   }
-}
-
-__attribute__((target("avx2"))) inline void box_columns_avx2(const float* base, Eigen::Index first,
-                                                             Eigen::Index n, Eigen::Index w,
-                                                             float* out) noexcept {
-  const float* a = base + first * w;
-  for (Eigen::Index u = 0; u < w; ++u) out[u] = a[u];
-  for (Eigen::Index i = 1; i < n; ++i) {
-    const float* b = a + i * w;
-    for (Eigen::Index u = 0; u < w; ++u) out[u] += b[u];
+  static Real set1(float x) noexcept { return _mm_set1_ps(x); }
+  static Real zero() noexcept { return _mm_setzero_ps(); }
+  static Real iota() noexcept { return _mm_setr_ps(0, 1, 2, 3); }  ///< lane k holds k
+  static Real set_lanes(const float (&x)[4]) noexcept {
+    return _mm_setr_ps(x[0], x[1], x[2], x[3]);
   }
-}
+  static float last(Real x) noexcept { return _mm_cvtss_f32(_mm_shuffle_ps(x, x, 0xFF)); }
+  static Real add(Real a, Real b) noexcept { return _mm_add_ps(a, b); }
+  static Real sub(Real a, Real b) noexcept { return _mm_sub_ps(a, b); }
+  static Real mul(Real a, Real b) noexcept { return _mm_mul_ps(a, b); }
+  static Real div(Real a, Real b) noexcept { return _mm_div_ps(a, b); }
+  static Real sqrt(Real a) noexcept { return _mm_sqrt_ps(a); }
+  static Real max(Real a, Real b) noexcept { return _mm_max_ps(a, b); }
+  static Real bit_and(Real a, Real b) noexcept { return _mm_and_ps(a, b); }
+  static Real bit_xor(Real a, Real b) noexcept { return _mm_xor_ps(a, b); }
+  static Real lt(Real a, Real b) noexcept { return _mm_cmplt_ps(a, b); }  ///< lanes 0 / all ones
+  static Real le(Real a, Real b) noexcept { return _mm_cmple_ps(a, b); }
+  static int movemask(Real m) noexcept { return _mm_movemask_ps(m); }  ///< bit k = lane k's sign
+  static Int truncate(Real a) noexcept { return _mm_cvttps_epi32(a); }
+  static Real to_real(Int a) noexcept { return _mm_cvtepi32_ps(a); }
+  /// Lane k = data[index lane k].
+  static Real gather(const float* data, Int index) noexcept {
+    const int i0 = _mm_cvtsi128_si32(index);
+    const int i1 = _mm_cvtsi128_si32(_mm_shuffle_epi32(index, 0x55));
+    const int i2 = _mm_cvtsi128_si32(_mm_shuffle_epi32(index, 0xAA));
+    const int i3 = _mm_cvtsi128_si32(_mm_shuffle_epi32(index, 0xFF));
+    return _mm_setr_ps(data[i0], data[i1], data[i2], data[i3]);
+  }
+  /// Mask lanes (0 / all ones) → the bytes 0 / 1 at out[0 .. 4).
+  static void store_mask_bytes(std::uint8_t* out, Real m) noexcept {
+    const __m128i k16 = _mm_packs_epi32(_mm_castps_si128(m), _mm_castps_si128(m));
+    const int k8 = _mm_cvtsi128_si32(_mm_and_si128(_mm_packs_epi16(k16, k16), _mm_set1_epi8(1)));
+    std::memcpy(out, &k8, 4);
+  }
+};
 
-__attribute__((target("avx2"))) inline void box_rows_avx2(const float* c, Eigen::Index ib,
-                                                          Eigen::Index ie, Eigen::Index r,
-                                                          float* out) noexcept {
-  for (Eigen::Index u = ib; u < ie; ++u) out[u] = c[u - r];
-  for (Eigen::Index k = -r + 1; k <= r; ++k)
-    for (Eigen::Index u = ib; u < ie; ++u) out[u] += c[u + k];
-}
+/// SSE2, 2 doubles (the operations finish_row_lanes() uses).
+struct Sse2Double {
+  using Scalar = double;
+  using Real = __m128d;
+  static constexpr int kLanes = 2;
+  static Real load(const double* p) noexcept { return _mm_loadu_pd(p); }
+  static void store(double* p, Real x) noexcept { _mm_storeu_pd(p, x); }
+  static Real set1(double x) noexcept { return _mm_set1_pd(x); }
+  static Real zero() noexcept { return _mm_setzero_pd(); }
+  static Real add(Real a, Real b) noexcept { return _mm_add_pd(a, b); }
+  static Real mul(Real a, Real b) noexcept { return _mm_mul_pd(a, b); }
+  static Real div(Real a, Real b) noexcept { return _mm_div_pd(a, b); }
+  static Real sqrt(Real a) noexcept { return _mm_sqrt_pd(a); }
+  static Real bit_and(Real a, Real b) noexcept { return _mm_and_pd(a, b); }
+  static Real bit_xor(Real a, Real b) noexcept { return _mm_xor_pd(a, b); }
+  static Real lt(Real a, Real b) noexcept { return _mm_cmplt_pd(a, b); }
+  static Real le(Real a, Real b) noexcept { return _mm_cmple_pd(a, b); }
+  static void store_mask_bytes(std::uint8_t* out, Real m) noexcept {
+    const int bits = _mm_movemask_pd(m);
+    out[0] = static_cast<std::uint8_t>(bits & 1);
+    out[1] = static_cast<std::uint8_t>((bits >> 1) & 1);
+  }
+};
 
-/// finish_row()'s float SSE2 loop with 8 lanes; returns the first column it did not process.
-__attribute__((target("avx2"))) inline Eigen::Index finish_row_avx2(
-    const float* drow, const float* pu_row, const float* pv_row, const float* su, const float* sv,
-    Eigen::Index u, Eigen::Index u_end, float min_gradient, bool same, float* nu_row, float* nv_row,
-    std::uint8_t* valid_row) noexcept {
-  const __m256 zero = _mm256_setzero_ps(), maxv = _mm256_set1_ps(std::numeric_limits<float>::max());
-  const __m256 ming = _mm256_set1_ps(min_gradient), sign = _mm256_set1_ps(-0.0f);
-  for (; u + 8 <= u_end; u += 8) {
-    const __m256 z = _mm256_loadu_ps(drow + u);
-    const __m256 ok =
-        _mm256_and_ps(_mm256_cmp_ps(zero, z, _CMP_LT_OQ), _mm256_cmp_ps(z, maxv, _CMP_LE_OQ));
-    const __m256 pu = _mm256_loadu_ps(pu_row + u), pv = _mm256_loadu_ps(pv_row + u);
-    const __m256 pn = _mm256_sqrt_ps(_mm256_add_ps(_mm256_mul_ps(pu, pu), _mm256_mul_ps(pv, pv)));
-    const __m256 a = _mm256_loadu_ps(su + u), b = _mm256_loadu_ps(sv + u);
-    const __m256 g =
-        same ? pn : _mm256_sqrt_ps(_mm256_add_ps(_mm256_mul_ps(a, a), _mm256_mul_ps(b, b)));
-    const __m256 keep = _mm256_and_ps(_mm256_and_ps(ok, _mm256_cmp_ps(ming, pn, _CMP_LT_OQ)),
-                                      _mm256_cmp_ps(zero, g, _CMP_LT_OQ));
-    _mm256_storeu_ps(nu_row + u, _mm256_and_ps(keep, _mm256_div_ps(_mm256_xor_ps(a, sign), g)));
-    _mm256_storeu_ps(nv_row + u, _mm256_and_ps(keep, _mm256_div_ps(_mm256_xor_ps(b, sign), g)));
-    // keep lanes (0 / −1) → bytes 0 / 1.
-    const __m256i k = _mm256_castps_si256(keep);
+#if defined(GRASPKIT_NORMALS_AVX2_DISPATCH)
+/// AVX2, 8 floats (Int: 8 int32 lanes); callable from GRASPKIT_DETAIL_TARGET_AVX2 code only.
+struct Avx2Float {
+  using Scalar = float;
+  using Real = __m256;
+  using Int = __m256i;
+  static constexpr int kLanes = 8;
+  GRASPKIT_DETAIL_TARGET_AVX2 static Real load(const float* p) noexcept {
+    return _mm256_loadu_ps(p);
+  }
+  GRASPKIT_DETAIL_TARGET_AVX2 static void store(float* p, Real x) noexcept {
+    _mm256_storeu_ps(p, x);
+  }
+  GRASPKIT_DETAIL_TARGET_AVX2 static void store(std::int32_t* p, Int x) noexcept {
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), x);
+  }
+  GRASPKIT_DETAIL_TARGET_AVX2 static Real set1(float x) noexcept { return _mm256_set1_ps(x); }
+  GRASPKIT_DETAIL_TARGET_AVX2 static Real zero() noexcept { return _mm256_setzero_ps(); }
+  GRASPKIT_DETAIL_TARGET_AVX2 static Real iota() noexcept {
+    return _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
+  }
+  GRASPKIT_DETAIL_TARGET_AVX2 static Real set_lanes(const float (&x)[8]) noexcept {
+    return _mm256_setr_ps(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7]);
+  }
+  GRASPKIT_DETAIL_TARGET_AVX2 static float last(Real x) noexcept {
+    const __m128 high = _mm256_extractf128_ps(x, 1);
+    return _mm_cvtss_f32(_mm_shuffle_ps(high, high, 0xFF));
+  }
+  GRASPKIT_DETAIL_TARGET_AVX2 static Real add(Real a, Real b) noexcept {
+    return _mm256_add_ps(a, b);
+  }
+  GRASPKIT_DETAIL_TARGET_AVX2 static Real sub(Real a, Real b) noexcept {
+    return _mm256_sub_ps(a, b);
+  }
+  GRASPKIT_DETAIL_TARGET_AVX2 static Real mul(Real a, Real b) noexcept {
+    return _mm256_mul_ps(a, b);
+  }
+  GRASPKIT_DETAIL_TARGET_AVX2 static Real div(Real a, Real b) noexcept {
+    return _mm256_div_ps(a, b);
+  }
+  GRASPKIT_DETAIL_TARGET_AVX2 static Real sqrt(Real a) noexcept { return _mm256_sqrt_ps(a); }
+  GRASPKIT_DETAIL_TARGET_AVX2 static Real max(Real a, Real b) noexcept {
+    return _mm256_max_ps(a, b);
+  }
+  GRASPKIT_DETAIL_TARGET_AVX2 static Real bit_and(Real a, Real b) noexcept {
+    return _mm256_and_ps(a, b);
+  }
+  GRASPKIT_DETAIL_TARGET_AVX2 static Real bit_xor(Real a, Real b) noexcept {
+    return _mm256_xor_ps(a, b);
+  }
+  GRASPKIT_DETAIL_TARGET_AVX2 static Real lt(Real a, Real b) noexcept {
+    return _mm256_cmp_ps(a, b, _CMP_LT_OQ);
+  }
+  GRASPKIT_DETAIL_TARGET_AVX2 static Real le(Real a, Real b) noexcept {
+    return _mm256_cmp_ps(a, b, _CMP_LE_OQ);
+  }
+  GRASPKIT_DETAIL_TARGET_AVX2 static int movemask(Real m) noexcept { return _mm256_movemask_ps(m); }
+  GRASPKIT_DETAIL_TARGET_AVX2 static Int truncate(Real a) noexcept {
+    return _mm256_cvttps_epi32(a);
+  }
+  GRASPKIT_DETAIL_TARGET_AVX2 static Real to_real(Int a) noexcept { return _mm256_cvtepi32_ps(a); }
+  GRASPKIT_DETAIL_TARGET_AVX2 static Real gather(const float* data, Int index) noexcept {
+    return _mm256_i32gather_ps(data, index, 4);
+  }
+  GRASPKIT_DETAIL_TARGET_AVX2 static void store_mask_bytes(std::uint8_t* out, Real m) noexcept {
+    const __m256i k = _mm256_castps_si256(m);
     const __m128i k16 = _mm_packs_epi32(_mm256_castsi256_si128(k), _mm256_extracti128_si256(k, 1));
     const __m128i k8 = _mm_and_si128(_mm_packs_epi16(k16, k16), _mm_set1_epi8(1));
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(valid_row + u), k8);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(out), k8);
   }
-  return u;
-}
+};
+#endif
+
+// A function's target attribute cannot depend on a template argument, and a function compiled
+// without AVX2 can neither inline nor call (by value) the AVX2 operations. So each kernel that
+// is written once for every traits type is a macro defining a function template over S:
+// expanded once with no attributes (SSE2 traits) and once with GRASPKIT_DETAIL_TARGET_AVX2.
+
+/// finish_row()'s vector loop, S::kLanes pixels at a time from column u while they fit before
+/// u_end: the scalar expressions of window_pixel() / finish_normal() (no sqrt, division or
+/// comparison differs from the scalar one: bit-identical). `same` (r = 0): the window sums are
+/// the gradients, |G| = |g(p)| is computed once. @return the first column not processed.
+#define GRASPKIT_DETAIL_FINISH_ROW_LANES(ATTRIBUTES, NAME)                                      \
+  template <typename S, typename T = typename S::Scalar>                                        \
+  ATTRIBUTES inline Eigen::Index NAME(const T* drow, const T* pu_row, const T* pv_row,          \
+                                      const T* su, const T* sv, Eigen::Index u,                 \
+                                      Eigen::Index u_end, T min_gradient, bool same, T* nu_row, \
+                                      T* nv_row, std::uint8_t* valid_row) noexcept {            \
+    using Real = typename S::Real;                                                              \
+    const Real zero = S::zero(), maxv = S::set1(std::numeric_limits<T>::max());                 \
+    const Real ming = S::set1(min_gradient), sign = S::set1(-T(0));                             \
+    for (; u + S::kLanes <= u_end; u += S::kLanes) {                                            \
+      const Real z = S::load(drow + u);                                                         \
+      const Real ok = S::bit_and(S::lt(zero, z), S::le(z, maxv)); /* depth_ok(z) */             \
+      const Real pu = S::load(pu_row + u), pv = S::load(pv_row + u);                            \
+      const Real pn = S::sqrt(S::add(S::mul(pu, pu), S::mul(pv, pv))); /* |g(p)| */             \
+      const Real a = S::load(su + u), b = S::load(sv + u);                                      \
+      const Real g = same ? pn : S::sqrt(S::add(S::mul(a, a), S::mul(b, b))); /* |G| */         \
+      const Real keep = S::bit_and(S::bit_and(ok, S::lt(ming, pn)), S::lt(zero, g));            \
+      S::store(nu_row + u, S::bit_and(keep, S::div(S::bit_xor(a, sign), g))); /* -G / |G| */    \
+      S::store(nv_row + u, S::bit_and(keep, S::div(S::bit_xor(b, sign), g)));                   \
+      S::store_mask_bytes(valid_row + u, keep);                                                 \
+    }                                                                                           \
+    return u;                                                                                   \
+  }
+
+GRASPKIT_DETAIL_FINISH_ROW_LANES(, finish_row_lanes)
+#if defined(GRASPKIT_NORMALS_AVX2_DISPATCH)
+GRASPKIT_DETAIL_FINISH_ROW_LANES(GRASPKIT_DETAIL_TARGET_AVX2, finish_row_lanes_avx2)
+#endif
+#undef GRASPKIT_DETAIL_FINISH_ROW_LANES
 #endif
 
 /// Final step of the map for the pixels [u_begin, u_end) of one row, from the window sums: the
 /// scalar expressions of window_pixel() / finish_normal(); vectorised with SSE2 (whose sqrt and
-/// division are correctly rounded like the scalar ones: bit-identical), scalar otherwise.
+/// division are correctly rounded like the scalar ones: bit-identical), AVX2 when dispatched
+/// (float), scalar otherwise and for the remaining columns.
 template <typename Scalar>
 inline void finish_row(const Scalar* drow, const Scalar* pu_row, const Scalar* pv_row,
                        const Scalar* su, const Scalar* sv, Eigen::Index u_begin, Eigen::Index u_end,
@@ -651,43 +806,14 @@ inline void finish_row(const Scalar* drow, const Scalar* pu_row, const Scalar* p
   if constexpr (std::is_same_v<Scalar, float>) {
 #if defined(GRASPKIT_NORMALS_AVX2_DISPATCH)
     if (cpu_has_avx2())
-      u = finish_row_avx2(drow, pu_row, pv_row, su, sv, u, u_end, min_gradient, same, nu_row,
-                          nv_row, valid_row);
+      u = finish_row_lanes_avx2<Avx2Float>(drow, pu_row, pv_row, su, sv, u, u_end, min_gradient,
+                                           same, nu_row, nv_row, valid_row);
 #endif
-    const __m128 zero = _mm_setzero_ps(), maxv = _mm_set1_ps(std::numeric_limits<float>::max());
-    const __m128 ming = _mm_set1_ps(min_gradient), sign = _mm_set1_ps(-0.0f);
-    for (; u + 4 <= u_end; u += 4) {
-      const __m128 z = _mm_loadu_ps(drow + u);
-      const __m128 ok = _mm_and_ps(_mm_cmplt_ps(zero, z), _mm_cmple_ps(z, maxv));
-      const __m128 pu = _mm_loadu_ps(pu_row + u), pv = _mm_loadu_ps(pv_row + u);
-      const __m128 pn = _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(pu, pu), _mm_mul_ps(pv, pv)));
-      const __m128 a = _mm_loadu_ps(su + u), b = _mm_loadu_ps(sv + u);
-      const __m128 g = same ? pn : _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(a, a), _mm_mul_ps(b, b)));
-      const __m128 keep = _mm_and_ps(_mm_and_ps(ok, _mm_cmplt_ps(ming, pn)), _mm_cmplt_ps(zero, g));
-      _mm_storeu_ps(nu_row + u, _mm_and_ps(keep, _mm_div_ps(_mm_xor_ps(a, sign), g)));
-      _mm_storeu_ps(nv_row + u, _mm_and_ps(keep, _mm_div_ps(_mm_xor_ps(b, sign), g)));
-      const __m128i k16 = _mm_packs_epi32(_mm_castps_si128(keep), _mm_castps_si128(keep));
-      const int k8 = _mm_cvtsi128_si32(_mm_and_si128(_mm_packs_epi16(k16, k16), _mm_set1_epi8(1)));
-      std::memcpy(valid_row + u, &k8, 4);  // keep lanes (0 / −1) → bytes 0 / 1
-    }
+    u = finish_row_lanes<Sse2Float>(drow, pu_row, pv_row, su, sv, u, u_end, min_gradient, same,
+                                    nu_row, nv_row, valid_row);
   } else if constexpr (std::is_same_v<Scalar, double>) {
-    const __m128d zero = _mm_setzero_pd(), maxv = _mm_set1_pd(std::numeric_limits<double>::max());
-    const __m128d ming = _mm_set1_pd(min_gradient), sign = _mm_set1_pd(-0.0);
-    for (; u + 2 <= u_end; u += 2) {
-      const __m128d z = _mm_loadu_pd(drow + u);
-      const __m128d ok = _mm_and_pd(_mm_cmplt_pd(zero, z), _mm_cmple_pd(z, maxv));
-      const __m128d pu = _mm_loadu_pd(pu_row + u), pv = _mm_loadu_pd(pv_row + u);
-      const __m128d pn = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(pu, pu), _mm_mul_pd(pv, pv)));
-      const __m128d a = _mm_loadu_pd(su + u), b = _mm_loadu_pd(sv + u);
-      const __m128d g = same ? pn : _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(a, a), _mm_mul_pd(b, b)));
-      const __m128d keep =
-          _mm_and_pd(_mm_and_pd(ok, _mm_cmplt_pd(ming, pn)), _mm_cmplt_pd(zero, g));
-      _mm_storeu_pd(nu_row + u, _mm_and_pd(keep, _mm_div_pd(_mm_xor_pd(a, sign), g)));
-      _mm_storeu_pd(nv_row + u, _mm_and_pd(keep, _mm_div_pd(_mm_xor_pd(b, sign), g)));
-      const int bits = _mm_movemask_pd(keep);
-      valid_row[u] = static_cast<std::uint8_t>(bits & 1);
-      valid_row[u + 1] = static_cast<std::uint8_t>((bits >> 1) & 1);
-    }
+    u = finish_row_lanes<Sse2Double>(drow, pu_row, pv_row, su, sv, u, u_end, min_gradient, same,
+                                     nu_row, nv_row, valid_row);
   }
 #endif
   for (; u < u_end; ++u) {
