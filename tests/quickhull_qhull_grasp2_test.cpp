@@ -1,8 +1,18 @@
 // Differential tests of graspkit::quickhull against Qhull on 6-D random grasp wrench sets, part 2
 // (grasps #20..#39 of the seeded stream; #0..#19 and the named sets are in
-// quickhull_qhull_grasp_test.cpp). Split so that each file stays within the CI time budget.
+// quickhull_qhull_grasp_test.cpp), and quickhull<double, 6> on the same kind of sets rounded to
+// float and back (the wrenches of a float pipeline seen by double code). That rounding breaks
+// the exact structure of the cone edges by ~1e-8 relative, far above the double tolerance
+// (~1e-14), so the hull is full of sliver facets whose double-precision planes are off by
+// eps · extent / height: before the double-double planes of slivers (docs/quickhull.md,
+// "Accurate facet planes"; bug B7 in docs/known_hull_bugs.md), 10-15 % of these hulls left
+// points outside by up to 0.8 (seeds 8128 and 8129: 21 of 80).
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <limits>
+#include <string>
 
 #include "support/quickhull_diff.hpp"
 
@@ -13,6 +23,59 @@ namespace {
 // Was bugs B2, B3, B6 (coplanar pieces left unmerged, folded patches counted twice in the volume).
 TEST(QuickhullVsQhullGrasp, RandomGraspsDoublePart2) {
   random_grasps_vs_qhull(kRandomGraspSeed, 20, 40);
+}
+
+Eigen::MatrixXd float_rounded(const Eigen::MatrixXd& w) { return w.cast<float>().cast<double>(); }
+
+/// The double hull of the float-rounded wrenches contains every input point (within 2 tol),
+/// its ε (min offset) equals Qhull's to 1e-9 and the verdict is the same. The full structural
+/// comparison is not asserted: merged facets of these sets still have vertices ~1e-8 off their
+/// plane, some ridges lie in two neighbours and volumes differ by up to 1e-3 (bug B7).
+void expect_contains_float_rounded(const Eigen::MatrixXd& w, const std::string& what) {
+  const Eigen::MatrixXd wr = float_rounded(w);
+  const Eigen::Matrix<double, 6, Eigen::Dynamic> w6 = wr;
+  QuickhullWorkspace<double, 6> ws;
+  const auto& hull = ws.compute(w6);
+  const QhullHull q = qhull_hull(wr);
+  if (!q.ok()) {
+    EXPECT_EQ(hull.status(), HullStatus::kLowerDimensional) << what << ": " << q.message;
+    return;
+  }
+  ASSERT_EQ(hull.status(), HullStatus::kOk) << what;
+  EXPECT_EQ(ws.num_skipped_points(), 0) << what;
+  double worst = -std::numeric_limits<double>::infinity();
+  for (int f = 0; f < hull.num_facets(); ++f)
+    worst =
+        std::max(worst, (hull.normals().col(f).transpose() * wr).maxCoeff() - hull.offsets()(f));
+  EXPECT_LE(worst, 2 * hull.tolerance()) << what << ": a point lies outside the hull";
+  EXPECT_NEAR(hull.min_offset(), q.origin_margin(), 1e-9) << what;
+  EXPECT_EQ(hull.min_offset() > hull.tolerance(), q.origin_margin() > hull.tolerance()) << what;
+}
+
+/// Every `stride`-th grasp of the seeded stream (every grasp is generated).
+void float_rounded_grasps(unsigned seed, int count, int stride) {
+  std::mt19937 rng{seed};
+  for (int i = 0; i < count; ++i) {
+    const TestGrasp g = random_grasp(rng);
+    if (i % stride != 0 || !run_case(i / stride)) continue;
+    expect_contains_float_rounded(g.wrenches,
+                                  g.description + " #" + std::to_string(i) + " (float-rounded)");
+  }
+}
+
+TEST(QuickhullFloatRounded, RandomGraspsContainEveryPoint) {
+  float_rounded_grasps(kRandomGraspSeed, 40, 1);
+}
+
+TEST(QuickhullFloatRounded, SecondStreamContainsEveryPoint) {
+  float_rounded_grasps(kRandomGraspSeed + 1, 40, 2);
+}
+
+TEST(QuickhullFloatRounded, DexNetSetMatchesQhull) {
+  // Few slivers here: the full differential comparison holds.
+  expect_grasp_matches_qhull<double>(float_rounded(dexnet_two_soft_fingers()),
+                                     "Dex-Net 2 soft fingers (float-rounded)", {});
+  expect_contains_float_rounded(dexnet_two_soft_fingers(), "Dex-Net (float-rounded)");
 }
 
 }  // namespace

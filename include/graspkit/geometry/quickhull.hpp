@@ -480,11 +480,10 @@ class QuickhullWorkspace {
           const Real rmin = detail::householder_null_vector(ad, d, nd);
           // vertices within ~tol of a (d-2)-flat: a sliver or fold fragment, not a true facet
           if (!(rmin > 2 * tol)) gflat_[static_cast<std::size_t>(g)] = 1;
-          if (rmin > 1e-3 * emax) {
-            for (int i = 0; i < d; ++i) nrm[i] = nd[i];
-          } else {
-            long_double_normal(sub, d, nrm);
-          }
+          // a sliver subset: the double normal is off by ~eps·emax/rmin; refine it in
+          // double-double arithmetic
+          if (!(rmin > 1e-3 * emax)) detail::accurate_null_vector(engine_.point(0), d, sub, nd);
+          for (int i = 0; i < d; ++i) nrm[i] = nd[i];
         }
         LD lo = 0, hi = 0;
         long_double_spread(gv, m, d, nrm, &lo, &hi);
@@ -742,23 +741,25 @@ class QuickhullWorkspace {
     int sub[detail::kHullMaxDim];
     select_subset(pts, d + 1, d, sub);
     LD nrm[detail::kHullMaxDim];
-    long_double_normal(sub, d, nrm);
+    accurate_normal(sub, d, nrm);
     LD lo = 0, hi = 0;
     long_double_spread(pts, d + 1, d, nrm, &lo, &hi);
     return hi - lo <= static_cast<LD>(tol);
   }
 
-  /// Unit normal (long double Householder QR) of the hyperplane through the d points `sub`.
-  void long_double_normal(const int* sub, int d, long double* nrm) const {
-    using LD = long double;
-    LD a[detail::kHullMaxDim * detail::kHullMaxDim];
+  /// Unit normal of the hyperplane through the d points `sub`: double Householder QR, refined
+  /// in double-double arithmetic (accurate even for a sliver).
+  void accurate_normal(const int* sub, int d, long double* nrm) const {
+    Real a[detail::kHullMaxDim * detail::kHullMaxDim];
+    Real n[detail::kHullMaxDim];
     const Real* x0 = engine_.point(sub[0]);
     for (int j = 1; j < d; ++j) {
       const Real* xj = engine_.point(sub[j]);
-      for (int i = 0; i < d; ++i)
-        a[(j - 1) * d + i] = static_cast<LD>(xj[i]) - static_cast<LD>(x0[i]);
+      for (int i = 0; i < d; ++i) a[(j - 1) * d + i] = xj[i] - x0[i];
     }
-    detail::householder_null_vector(a, d, nrm);
+    detail::householder_null_vector(a, d, n);
+    detail::accurate_null_vector(engine_.point(0), d, sub, n);
+    for (int i = 0; i < d; ++i) nrm[i] = n[i];
   }
 
   /// Range [lo, hi] of nrmᵀx (long double) over the m points `idx`.

@@ -8,6 +8,8 @@
 #include <limits>
 #include <vector>
 
+#include "graspkit/geometry/detail/double_double.hpp"
+
 // Small dense kernels of the Quickhull (no heap, dimension <= kHullMaxDim): Householder null
 // vectors of facet simplices, streamed QR + SVD plane fits, greedy affine pivoting (a column-
 // pivoted Gram-Schmidt QR), determinants, and the point loading and extent shared by the two
@@ -238,6 +240,77 @@ inline int greedy_affine_pivots(const double* pts, int d, int n, double tol, int
     pivots[rank] = best;
   }
   return rank;
+}
+
+/// Unit normal of the hyperplane through the d points `verts` (indices into packed
+/// d-dimensional points `pts`), accurate to a few ulps even for a sliver simplex, where a
+/// double-precision QR gives a normal off by about eps · cond (docs/quickhull.md, "Accurate
+/// facet planes"). The differences x_k − x_0 are formed exactly as double-doubles, made
+/// orthogonal by modified Gram–Schmidt run twice in double-double arithmetic, and the
+/// approximate normal `n` (in/out, e.g. the double QR result) is projected onto their
+/// orthogonal complement, then rounded and normalised. Keeps the orientation of `n`. Returns
+/// false, leaving `n` unchanged, if the points are affinely dependent even in double-double.
+inline bool accurate_null_vector(const double* pts, int d, const int* verts, double* n) {
+  const int m = d - 1;
+  DoubleDouble a[kHullMaxDim][kHullMaxDim];
+  DoubleDouble nn[kHullMaxDim];
+  auto dot = [d](const DoubleDouble* x, const DoubleDouble* y) {
+    DoubleDouble s;
+    for (int i = 0; i < d; ++i) s = dd_add(s, dd_mul(x[i], y[i]));
+    return s;
+  };
+  auto project_out = [&](DoubleDouble* x, int count) {
+    for (int pass = 0; pass < 2; ++pass)
+      for (int j = 0; j < count; ++j) {
+        const DoubleDouble c = dd_div(dot(x, a[j]), nn[j]);
+        for (int i = 0; i < d; ++i) x[i] = dd_sub(x[i], dd_mul(c, a[j][i]));
+      }
+  };
+  const double* x0 = pts + static_cast<std::ptrdiff_t>(verts[0]) * d;
+  for (int k = 0; k < m; ++k) {
+    const double* xk = pts + static_cast<std::ptrdiff_t>(verts[k + 1]) * d;
+    for (int i = 0; i < d; ++i) a[k][i] = two_sum(xk[i], -x0[i]);
+    project_out(a[k], k);
+    nn[k] = dot(a[k], a[k]);
+    if (!(nn[k].hi > 0)) return false;
+  }
+  double norm_in = 0;
+  for (int i = 0; i < d; ++i) norm_in += n[i] * n[i];
+  DoubleDouble u[kHullMaxDim];
+  for (int i = 0; i < d; ++i) u[i] = {n[i], 0};
+  project_out(u, m);
+  double out[kHullMaxDim];
+  double norm_out = 0;
+  for (int i = 0; i < d; ++i) {
+    out[i] = u[i].hi + u[i].lo;
+    norm_out += out[i] * out[i];
+  }
+  if (!(norm_out > 1e-6 * norm_in)) {
+    // `n` was (nearly) in the simplex's span: start from the unit axis with the largest
+    // component in the complement instead, oriented like `n`.
+    norm_out = 0;
+    for (int e = 0; e < d; ++e) {
+      DoubleDouble t[kHullMaxDim];
+      for (int i = 0; i < d; ++i) t[i] = {i == e ? 1.0 : 0.0, 0};
+      project_out(t, m);
+      double tn = 0;
+      for (int i = 0; i < d; ++i) tn += t[i].hi * t[i].hi;
+      if (tn > norm_out) {
+        norm_out = tn;
+        for (int i = 0; i < d; ++i) out[i] = t[i].hi + t[i].lo;
+      }
+    }
+    if (!(norm_out > 0)) return false;
+    double side = 0;
+    for (int i = 0; i < d; ++i) side += out[i] * n[i];
+    if (side < 0)
+      for (int i = 0; i < d; ++i) out[i] = -out[i];
+    norm_out = 0;
+    for (int i = 0; i < d; ++i) norm_out += out[i] * out[i];
+  }
+  const double inv = 1 / std::sqrt(norm_out);
+  for (int i = 0; i < d; ++i) n[i] = out[i] * inv;
+  return true;
 }
 
 }  // namespace detail

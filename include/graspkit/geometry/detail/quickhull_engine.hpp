@@ -30,6 +30,12 @@ template <int Dim>
 class QuickhullEngine {
  public:
   using Real = double;
+  /// Facet simplices lower than this fraction of the points' extent are slivers whose plane is
+  /// computed in double-double arithmetic (docs/quickhull.md, "Accurate facet planes"): 1e-3
+  /// in 4-D and up (float-rounded grasp wrench sets need it), 1e-5 in 2-D and 3-D (where
+  /// double planes of float-rounded meshes measured correct; fine meshes have many low but
+  /// harmless triangles).
+  static constexpr Real sliver_relative_height(int d) { return d >= 4 ? 1e-3 : 1e-5; }
 
   int dim() const { return Dim == Eigen::Dynamic ? d_ : Dim; }
   int num_points() const { return n_; }
@@ -190,6 +196,12 @@ class QuickhullEngine {
     Real ma = 0, r = 0;
     extent(&ma, &r);
     rotate_tol_ = std::min(tol_ / 16, Real(16) * dim() * std::numeric_limits<Real>::epsilon() * ma);
+    // A double normal is off by about eps · extent / height, a far point's distance by
+    // eps · extent² / height; below tol / 64 that is harmless (large tolerances, float input).
+    const Real ext = std::max(ma, r);
+    const Real eps = std::numeric_limits<Real>::epsilon();
+    const Real rel = sliver_relative_height(dim());
+    sliver_height_ = tol_ > 0 ? std::min(rel * ext, 64 * eps * ext * ext / tol_) : rel * ext;
   }
 
   void clear_facets() {
@@ -197,6 +209,7 @@ class QuickhullEngine {
     fnb_.clear();
     fn_.clear();
     fb_.clear();
+    fsig_.clear();
     fhead_.clear();
     ffar_.clear();
     ffard_.clear();
@@ -220,6 +233,7 @@ class QuickhullEngine {
       fnb_.resize(fnb_.size() + d);
       fn_.resize(fn_.size() + d);
       fb_.push_back(0);
+      fsig_.push_back(0);
       fhead_.push_back(-1);
       ffar_.push_back(-1);
       ffard_.push_back(0);
@@ -287,12 +301,17 @@ class QuickhullEngine {
   }
 
   /// Plane through the facet's d vertices, oriented away from the interior point; the offset
-  /// is the mean of n^T v over the vertices.
+  /// is the mean of n^T v over the vertices. A sliver simplex (height below sliver_height_:
+  /// |edge| in 2-D, the smaller triangle height in 3-D, min |R_jj| of the QR otherwise) gets
+  /// its normal recomputed in double-double arithmetic, because the double normal is only
+  /// accurate to about eps · extent / height. fsig_[f] receives min |R_jj| (d >= 4).
   void compute_plane(int f) {
     const int d = dim();
     const int* v = mverts(f);
     Real* n = mnormal(f);
     const Real* x0 = point(v[0]);
+    Real sig = 0;
+    bool sliver = false;
     if (d == 2) {
       const Real* x1 = point(v[1]);
       n[0] = x1[1] - x0[1];
@@ -305,21 +324,29 @@ class QuickhullEngine {
       n[0] = a1 * b2 - a2 * b1;
       n[1] = a2 * b0 - a0 * b2;
       n[2] = a0 * b1 - a1 * b0;
+      // height² = |a × b|² / max(|a|², |b|²), compared without square roots
+      const Real l2 = std::max(a0 * a0 + a1 * a1 + a2 * a2, b0 * b0 + b1 * b1 + b2 * b2);
+      const Real c2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+      sliver = c2 < sliver_height_ * sliver_height_ * l2;
     } else {
       Real a[kHullMaxDim * kHullMaxDim];
       for (int k = 1; k < d; ++k) {
         const Real* xk = point(v[k]);
         for (int i = 0; i < d; ++i) a[(k - 1) * d + i] = xk[i] - x0[i];
       }
-      householder_null_vector(a, d, n);
+      sig = householder_null_vector(a, d, n);
+      sliver = sig < sliver_height_;
     }
     if (d <= 3) {
       Real nn = 0;
       for (int i = 0; i < d; ++i) nn += n[i] * n[i];
       nn = std::sqrt(nn);
+      if (d == 2) sliver = nn < sliver_height_;
       if (nn > 0)
         for (int i = 0; i < d; ++i) n[i] /= nn;
     }
+    if (sliver) accurate_null_vector(pts_.data(), d, v, n);
+    fsig_[f] = sig;  // read by rotate_plane (d >= 4 only)
     Real b = 0;
     for (int k = 0; k < d; ++k) {
       const Real* xk = point(v[k]);
@@ -347,6 +374,12 @@ class QuickhullEngine {
     const Real* nd = fnormal(h.facet);
     Real* n = mnormal(nf);
     const Real a = h.dist_deleted, b = -h.dist_kept;
+    // Height proxy of the new simplex: its ridge is a face of the deleted facet's simplex, and
+    // p lies at least max(|a|, |b|) from the ridge's flat. A sliver takes the QR path (and the
+    // double-double normal there): the rotated normal inherits eps · extent / height errors.
+    const Real sig = std::min(fsig_[h.facet], std::max(std::abs(a), std::abs(b)));
+    if (!(sig >= sliver_height_)) return false;
+    fsig_[nf] = sig;
     Real nn = 0;
     for (int i = 0; i < d; ++i) {
       n[i] = a * nk[i] + b * nd[i];
@@ -592,6 +625,7 @@ class QuickhullEngine {
   int rank_ = -1;
   Real tol_ = 0;
   Real rotate_tol_ = 0;
+  Real sliver_height_ = 0;  // facets lower than this get double-double planes
   int stamp_ = 0;
   int skipped_ = 0;
   std::vector<Real> pts_;
@@ -601,6 +635,7 @@ class QuickhullEngine {
   // facets (struct of arrays)
   std::vector<int> fv_, fnb_;
   std::vector<Real> fn_, fb_;
+  std::vector<Real> fsig_;  // per facet: height proxy of its simplex (see compute_plane)
   std::vector<int> fhead_, ffar_;
   std::vector<Real> ffard_;
   std::vector<int> fstamp_;
