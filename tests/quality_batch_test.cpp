@@ -6,28 +6,18 @@
 #include <cstring>
 #include <limits>
 #include <random>
-#include <stdexcept>
-#include <string>
 #include <vector>
 
 #include "graspkit/quality/batch.hpp"
 #include "graspkit/quality/force_closure.hpp"
+#include "support/expect_invalid.hpp"
 #include "support/point_sets.hpp"
 
 namespace {
 
+using graspkit::test::invalid_argument_message;
 using ::testing::HasSubstr;
 constexpr unsigned kSeed = 5150;
-
-template <typename F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "<no std::invalid_argument>";
-}
 
 bool same_bits(const graspkit::FerrariCannyResult<double>& a,
                const graspkit::FerrariCannyResult<double>& b) {
@@ -115,22 +105,24 @@ TEST(QualityBatch, BadInputsNameTheGrasp) {
   sets[4](2, 1) = std::numeric_limits<double>::quiet_NaN();
   graspkit::BatchOptions b;
   b.num_threads = 2;
-  EXPECT_THAT(message_of([&] { (void)graspkit::ferrari_canny_batch(sets, {}, b); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)graspkit::ferrari_canny_batch(sets, {}, b); }),
               HasSubstr("graspkit::ferrari_canny_batch: grasp 4: graspkit::ferrari_canny: W has "
                         "a non-finite entry at (2, 1)"));
-  EXPECT_THAT(message_of([&] { (void)graspkit::is_force_closure_batch(sets, {}, b); }),
-              HasSubstr("graspkit::is_force_closure_batch: grasp 4:"));
+  EXPECT_THAT(
+      invalid_argument_message([&] { (void)graspkit::is_force_closure_batch(sets, {}, b); }),
+      HasSubstr("graspkit::is_force_closure_batch: grasp 4:"));
   b.num_threads = -1;
-  EXPECT_THAT(message_of([&] { (void)graspkit::ferrari_canny_batch(grasps(2), {}, b); }),
-              HasSubstr("graspkit::ferrari_canny_batch: options.num_threads must be >= 0, got -1"));
+  EXPECT_THAT(
+      invalid_argument_message([&] { (void)graspkit::ferrari_canny_batch(grasps(2), {}, b); }),
+      HasSubstr("graspkit::ferrari_canny_batch: options.num_threads must be >= 0, got -1"));
   std::vector<graspkit::GraspContacts<double>> gs(1);
   gs[0].positions = Eigen::Matrix3Xd::Zero(3, 2);
   gs[0].normals = Eigen::Matrix3Xd::Zero(3, 2);
   graspkit::ContactModel<double> model;
-  EXPECT_THAT(message_of([&] { (void)graspkit::ferrari_canny_batch(gs, model); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)graspkit::ferrari_canny_batch(gs, model); }),
               HasSubstr("graspkit::ferrari_canny_batch: grasp 0: graspkit::contact_wrenches:"));
   model.friction = -1;
-  EXPECT_THAT(message_of([&] { (void)graspkit::ferrari_canny_batch(gs, model); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)graspkit::ferrari_canny_batch(gs, model); }),
               HasSubstr("graspkit::ferrari_canny_batch: friction (mu) must be finite and >= 0"));
 }
 

@@ -7,28 +7,18 @@
 #include <cmath>
 #include <limits>
 #include <random>
-#include <stdexcept>
-#include <string>
 #include <vector>
 
 #include "graspkit/core/types.hpp"
 #include "graspkit/quality/min_norm_point.hpp"
+#include "support/expect_invalid.hpp"
 #include "support/qhull_oracle.hpp"
 
 namespace {
 
+using graspkit::test::invalid_argument_message;
 using ::testing::HasSubstr;
 constexpr unsigned kSeed = 20261213;
-
-template <typename F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "<no std::invalid_argument>";
-}
 
 // Independent brute force: min over all subsets S (|S| <= d+1) whose affine minimum-norm point
 // has non-negative weights (KKT system solved by full-pivot LU in long double).
@@ -194,17 +184,18 @@ TEST(MinNormPoint, DegenerateInputs) {
 
 TEST(MinNormPoint, BadInputs) {
   Eigen::Matrix3Xd empty(3, 0);
-  EXPECT_THAT(message_of([&] { (void)graspkit::min_norm_point(empty); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)graspkit::min_norm_point(empty); }),
               HasSubstr("graspkit::min_norm_point: points is empty"));
   Eigen::Matrix3d P = Eigen::Matrix3d::Identity();
   P(1, 2) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THAT(message_of([&] { (void)graspkit::min_norm_point(P); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)graspkit::min_norm_point(P); }),
               HasSubstr("graspkit::min_norm_point: points has a non-finite entry at (1, 2)"));
   graspkit::MinNormPointOptions<double> o;
   o.relative_tolerance = -1;
-  EXPECT_THAT(message_of([&] { (void)graspkit::min_norm_point(Eigen::Matrix3d::Identity(), o); }),
+  EXPECT_THAT(invalid_argument_message(
+                  [&] { (void)graspkit::min_norm_point(Eigen::Matrix3d::Identity(), o); }),
               HasSubstr("relative_tolerance must be >= 0, got -1"));
-  EXPECT_THAT(message_of([&] {
+  EXPECT_THAT(invalid_argument_message([&] {
                 (void)graspkit::distance_to_hull(Eigen::MatrixXd::Identity(3, 3),
                                                  Eigen::VectorXd::Zero(2));
               }),

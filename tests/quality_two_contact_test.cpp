@@ -8,28 +8,18 @@
 #include <cmath>
 #include <limits>
 #include <random>
-#include <stdexcept>
-#include <string>
 
 #include "graspkit/mechanics/grasp_matrix.hpp"
 #include "graspkit/quality/ferrari_canny.hpp"
 #include "graspkit/quality/grasp_matrix_metrics.hpp"
 #include "graspkit/quality/two_contact.hpp"
+#include "support/expect_invalid.hpp"
 
 namespace {
 
+using graspkit::test::invalid_argument_message;
 using ::testing::HasSubstr;
 constexpr unsigned kSeed = 99;
-
-template <typename F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "<no std::invalid_argument>";
-}
 
 template <typename Scalar>
 class TwoContact : public ::testing::Test {};
@@ -118,29 +108,33 @@ TEST(TwoContact, AgreesWithPlanarFerrariCanny) {
 
 TEST(TwoContact, BadInputs) {
   const Eigen::Vector3d p1(0.025, 0, 0), p2(-0.025, 0, 0), n1(-1, 0, 0), n2(1, 0, 0);
-  EXPECT_THAT(message_of([&] { (void)graspkit::two_contact_force_closure(p1, n1, p1, n2, 0.5); }),
+  EXPECT_THAT(invalid_argument_message(
+                  [&] { (void)graspkit::two_contact_force_closure(p1, n1, p1, n2, 0.5); }),
               HasSubstr("graspkit::two_contact_force_closure: contacts coincide"));
-  EXPECT_THAT(message_of([&] { (void)graspkit::two_contact_force_closure(p1, n1, p2, n2, -0.1); }),
+  EXPECT_THAT(invalid_argument_message(
+                  [&] { (void)graspkit::two_contact_force_closure(p1, n1, p2, n2, -0.1); }),
               HasSubstr("graspkit::two_contact_force_closure: mu must be >= 0, got -0.1"));
-  EXPECT_THAT(message_of([&] {
+  EXPECT_THAT(invalid_argument_message([&] {
                 (void)graspkit::two_contact_force_closure(p1, n1, p2, n2,
                                                           std::numeric_limits<double>::quiet_NaN());
               }),
               HasSubstr("mu must be finite, got nan"));
-  EXPECT_THAT(message_of([&] {
+  EXPECT_THAT(invalid_argument_message([&] {
                 (void)graspkit::two_contact_force_closure(p1, Eigen::Vector3d::Zero(), p2, n2, 0.5);
               }),
               HasSubstr("n1 must be non-zero"));
   Eigen::Vector3d bad = n2;
   bad(1) = std::numeric_limits<double>::infinity();
-  EXPECT_THAT(message_of([&] { (void)graspkit::two_contact_force_closure(p1, n1, p2, bad, 0.5); }),
+  EXPECT_THAT(invalid_argument_message(
+                  [&] { (void)graspkit::two_contact_force_closure(p1, n1, p2, bad, 0.5); }),
               HasSubstr("n2 has a non-finite entry at (1, 0) = inf"));
   const Eigen::VectorXd four = Eigen::VectorXd::Ones(4);
-  EXPECT_THAT(
-      message_of([&] { (void)graspkit::two_contact_force_closure(four, four, four, four, 0.5); }),
-      HasSubstr("p1 must be a 2- or 3-vector, got 4 x 1"));
+  EXPECT_THAT(invalid_argument_message(
+                  [&] { (void)graspkit::two_contact_force_closure(four, four, four, four, 0.5); }),
+              HasSubstr("p1 must be a 2- or 3-vector, got 4 x 1"));
   const Eigen::VectorXd two = Eigen::VectorXd::Ones(2);
-  EXPECT_THAT(message_of([&] { (void)graspkit::two_contact_force_closure(p1, two, p2, n2, 0.5); }),
+  EXPECT_THAT(invalid_argument_message(
+                  [&] { (void)graspkit::two_contact_force_closure(p1, two, p2, n2, 0.5); }),
               HasSubstr("n1 must be a 3-vector, got 2 x 1"));
 }
 
@@ -182,12 +176,12 @@ TEST(GraspMatrixMetrics, ClosedFormsAndIndependentEigenvalues) {
 TEST(GraspMatrixMetrics, BadInputs) {
   Eigen::Matrix<double, 6, 6> G = Eigen::Matrix<double, 6, 6>::Identity();
   G(2, 4) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THAT(message_of([&] { (void)graspkit::grasp_sigma_min(G); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)graspkit::grasp_sigma_min(G); }),
               HasSubstr("graspkit::grasp_sigma_min: G has a non-finite entry at (2, 4) = nan"));
-  EXPECT_THAT(message_of([&] { (void)graspkit::grasp_isotropy(G); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)graspkit::grasp_isotropy(G); }),
               HasSubstr("graspkit::grasp_isotropy: G has a non-finite entry"));
   const Eigen::MatrixXd empty(6, 0);
-  EXPECT_THAT(message_of([&] { (void)graspkit::grasp_singular_values(empty); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)graspkit::grasp_singular_values(empty); }),
               HasSubstr("graspkit::grasp_singular_values: G is empty (6 x 0)"));
 }
 

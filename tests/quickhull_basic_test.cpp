@@ -5,11 +5,10 @@
 
 #include <cmath>
 #include <random>
-#include <stdexcept>
-#include <string>
 
 #include "graspkit/geometry/quickhull.hpp"
 #include "quickhull_test_util.hpp"
+#include "support/expect_invalid.hpp"
 #include "support/hull_checker.hpp"
 
 namespace graspkit {
@@ -23,18 +22,9 @@ template class QuickhullWorkspace<float, Eigen::Dynamic>;
 
 namespace {
 
+using graspkit::test::invalid_argument_message;
 using ::testing::HasSubstr;
 constexpr unsigned kSeed = 20240613;
-
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "<no exception>";
-}
 
 TEST(QuickhullBasic, UnitCubeClosedForm) {
   Eigen::Matrix<double, 3, 8> c;
@@ -304,30 +294,31 @@ TEST(QuickhullBasic, ToleranceScalesWithExtent) {
 
 TEST(QuickhullBasic, BadInputThrowsNamingTheValue) {
   Eigen::MatrixXd p = Eigen::MatrixXd::Random(3, 10);
-  EXPECT_THAT(error_of([&] { (void)quickhull<double, 4>(p); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)quickhull<double, 4>(p); }),
               HasSubstr("graspkit::quickhull: points must have Dim = 4 rows"));
-  EXPECT_THAT(error_of([&] { (void)quickhull<double, 4>(p); }), HasSubstr("got 3 rows"));
+  EXPECT_THAT(invalid_argument_message([&] { (void)quickhull<double, 4>(p); }),
+              HasSubstr("got 3 rows"));
   Eigen::MatrixXd big = Eigen::MatrixXd::Random(9, 20);
-  EXPECT_THAT(error_of([&] { (void)quickhull<double, Eigen::Dynamic>(big); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)quickhull<double, Eigen::Dynamic>(big); }),
               HasSubstr("must be in 1..8, got 9"));
   Eigen::MatrixXd zero_rows(0, 4);
-  EXPECT_THAT(error_of([&] { (void)quickhull<double, Eigen::Dynamic>(zero_rows); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)quickhull<double, Eigen::Dynamic>(zero_rows); }),
               HasSubstr("got 0"));
   p(1, 7) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THAT(error_of([&] { (void)quickhull<double, 3>(p); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)quickhull<double, 3>(p); }),
               HasSubstr("points has a non-finite entry at (1, 7) = nan"));
   p(1, 7) = std::numeric_limits<double>::infinity();
   QuickhullWorkspace<double, 3> ws;
-  EXPECT_THAT(error_of([&] { (void)ws.compute(p); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)ws.compute(p); }),
               HasSubstr("graspkit::QuickhullWorkspace::compute: points has a non-finite entry"));
   p(1, 7) = 0;
   QuickhullOptions<double> opt;
   opt.relative_tolerance = -1;
-  EXPECT_THAT(error_of([&] { (void)quickhull<double, 3>(p, opt); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)quickhull<double, 3>(p, opt); }),
               HasSubstr("relative_tolerance must be finite and >= 0, got -1"));
   opt.relative_tolerance = 1e-12;
   opt.absolute_tolerance = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THAT(error_of([&] { (void)quickhull<double, 3>(p, opt); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)quickhull<double, 3>(p, opt); }),
               HasSubstr("absolute_tolerance must be finite and >= 0, got nan"));
 }
 

@@ -7,29 +7,20 @@
 
 #include <cmath>
 #include <random>
-#include <stdexcept>
 #include <string>
 
 #include "graspkit/geometry/origin_query.hpp"
 #include "quickhull_test_util.hpp"
+#include "support/expect_invalid.hpp"
 #include "support/point_sets.hpp"
 #include "support/qhull_oracle.hpp"
 
 namespace graspkit {
 namespace {
 
+using graspkit::test::invalid_argument_message;
 using ::testing::HasSubstr;
 constexpr unsigned kSeed = 97531;
-
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "<no exception>";
-}
 
 /// The query's answer against Qhull's min facet offset m on the same points.
 template <int Dim>
@@ -222,34 +213,34 @@ TEST(OriginQuery, WorkspaceReuse) {
 
 TEST(OriginQuery, BadInputThrows) {
   Eigen::MatrixXd p = Eigen::MatrixXd::Random(5, 10);
-  EXPECT_THAT(error_of([&] { (void)origin_query<double, 6>(p); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)origin_query<double, 6>(p); }),
               HasSubstr("graspkit::origin_query: points must have Dim = 6 rows"));
   Eigen::MatrixXd one(1, 3);
   one << 1, 2, 3;
-  EXPECT_THAT(error_of([&] { (void)origin_query<double, Eigen::Dynamic>(one); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)origin_query<double, Eigen::Dynamic>(one); }),
               HasSubstr("must be in 2..8, got 1"));
   p(2, 3) = std::numeric_limits<double>::quiet_NaN();
   OriginQueryWorkspace<double, 5> ws;
-  EXPECT_THAT(error_of([&] { (void)ws.query(p); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)ws.query(p); }),
               HasSubstr("graspkit::OriginQueryWorkspace::query: points has a non-finite entry "
                         "at (2, 3) = nan"));
   p(2, 3) = 0;
   OriginQueryOptions<double> opt;
   opt.threshold = std::numeric_limits<double>::infinity();
-  EXPECT_THAT(error_of([&] { (void)origin_query<double, 5>(p, opt); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)origin_query<double, 5>(p, opt); }),
               HasSubstr("options.threshold must be finite, got inf"));
   opt.threshold = 0;
   opt.absolute_tolerance = -1;
-  EXPECT_THAT(error_of([&] { (void)origin_query<double, 5>(p, opt); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)origin_query<double, 5>(p, opt); }),
               HasSubstr("absolute_tolerance must be finite and >= 0, got -1"));
   opt.absolute_tolerance = 0;
   opt.relative_accuracy = -1e-3;
-  EXPECT_THAT(error_of([&] { (void)origin_query<double, 5>(p, opt); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)origin_query<double, 5>(p, opt); }),
               HasSubstr("graspkit::origin_query: options.relative_accuracy must be finite and "
                         ">= 0, got -0.001"));
   opt.relative_accuracy = 0;
   opt.max_facets = -5;
-  EXPECT_THAT(error_of([&] { (void)origin_query<double, 5>(p, opt); }),
+  EXPECT_THAT(invalid_argument_message([&] { (void)origin_query<double, 5>(p, opt); }),
               HasSubstr("graspkit::origin_query: options.max_facets must be >= 0, got -5"));
 }
 
