@@ -7,6 +7,24 @@ file(GLOB GRASPKIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 find_package(CGAL QUIET)
 
+# Compile time (CI runs every test twice, Release and ASan+UBSan, on 2 cores):
+# * Release tests build at -O2 instead of -O3 (benchmarks stay -O3; the run takes seconds);
+# * the heavy hull / origin-query / quality class templates are compiled once, in
+#   graspkit_test_instances, and declared `extern template` in every test through a forced
+#   include (support/extern_templates.hpp). The _cgal_test files keep plain implicit
+#   instantiation because CGAL adds its own floating-point flags.
+function(graspkit_test_opt_level tgt)
+  target_compile_options(${tgt} PRIVATE $<$<CONFIG:Release>:-O2>)
+endfunction()
+add_library(graspkit_test_instances STATIC
+            support/explicit_instances_quickhull.cpp
+            support/explicit_instances_origin_query.cpp
+            support/explicit_instances_quality.cpp)
+target_include_directories(graspkit_test_instances PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(graspkit_test_instances PRIVATE graspkit::graspkit)
+graspkit_own_target_flags(graspkit_test_instances)
+graspkit_test_opt_level(graspkit_test_instances)
+
 foreach(src ${GRASPKIT_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   if(name MATCHES "_cgal_test$" AND NOT CGAL_FOUND)
@@ -25,11 +43,16 @@ foreach(src ${GRASPKIT_TEST_SOURCES})
   endif()
   if(name MATCHES "_cgal_test$")
     target_link_libraries(${name} PRIVATE CGAL::CGAL)
+  else()
+    target_compile_options(${name} PRIVATE
+      "SHELL:-include ${CMAKE_CURRENT_SOURCE_DIR}/support/extern_templates.hpp")
+    target_link_libraries(${name} PRIVATE graspkit_test_instances)
   endif()
   target_compile_definitions(${name} PRIVATE
     GRASPKIT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     GRASPKIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   graspkit_own_target_flags(${name})
+  graspkit_test_opt_level(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 
