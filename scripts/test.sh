@@ -25,8 +25,10 @@ stage_done "[1/4] Release ctest"
 
 echo "=== [2/4] install + example built against the installed package"
 cmake --install build/release >/dev/null
+# No build type (no optimisation): this stage checks that the installed package is usable;
+# the same example is already built optimised, with -Werror, in the Release tree.
 cmake -S examples/standalone -B build/standalone -DCMAKE_PREFIX_PATH="$PWD/build/prefix" \
-      -DCMAKE_BUILD_TYPE=Release >/dev/null
+      -DCMAKE_BUILD_TYPE= >/dev/null
 cmake --build build/standalone -j "$jobs"
 ./build/standalone/01_force_closure >/dev/null
 stage_done "[2/4] install + standalone example"

@@ -8,13 +8,14 @@ set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 find_package(CGAL QUIET)
 
 # Compile time (CI runs every test twice, Release and ASan+UBSan, on 2 cores):
-# * Release tests build at -O2 instead of -O3 (benchmarks stay -O3; the run takes seconds);
+# * Release tests build at -O1 instead of -O3 (benchmarks stay -O3; the test run takes seconds,
+#   and the library's SIMD kernels are explicit intrinsics, so no code path depends on -O2/-O3);
 # * the heavy hull / origin-query / quality class templates are compiled once, in
 #   graspkit_test_instances, and declared `extern template` in every test through a forced
 #   include (support/extern_templates.hpp). The _cgal_test files keep plain implicit
 #   instantiation because CGAL adds its own floating-point flags.
 function(graspkit_test_opt_level tgt)
-  target_compile_options(${tgt} PRIVATE $<$<CONFIG:Release>:-O2>)
+  target_compile_options(${tgt} PRIVATE $<$<CONFIG:Release>:-O1>)
 endfunction()
 add_library(graspkit_test_instances STATIC
             support/explicit_instances_quickhull.cpp
@@ -24,6 +25,15 @@ target_include_directories(graspkit_test_instances PRIVATE ${CMAKE_CURRENT_SOURC
 target_link_libraries(graspkit_test_instances PRIVATE graspkit::graspkit)
 graspkit_own_target_flags(graspkit_test_instances)
 graspkit_test_opt_level(graspkit_test_instances)
+# The non-template helpers of tests/support (hull checker, differential drivers), compiled once
+# instead of in every test that includes their headers; linked by every test.
+add_library(graspkit_test_support STATIC support/test_support.cpp)
+target_include_directories(graspkit_test_support PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(graspkit_test_support PRIVATE graspkit::graspkit GTest::gtest GTest::gmock
+                      Qhull::qhull_r)
+target_link_libraries(graspkit_test_support PUBLIC graspkit_test_instances)
+graspkit_own_target_flags(graspkit_test_support)
+graspkit_test_opt_level(graspkit_test_support)
 
 foreach(src ${GRASPKIT_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
@@ -33,7 +43,7 @@ foreach(src ${GRASPKIT_TEST_SOURCES})
   endif()
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE graspkit::graspkit graspkit::parallel
+  target_link_libraries(${name} PRIVATE graspkit::graspkit graspkit::parallel graspkit_test_support
                         GTest::gtest GTest::gmock GTest::gtest_main Qhull::qhull_r)
   if(TARGET graspkit::io)
     target_link_libraries(${name} PRIVATE graspkit::io)
@@ -56,24 +66,27 @@ foreach(src ${GRASPKIT_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 
-# Every public header compiles on its own.
-file(GLOB_RECURSE GRASPKIT_PUBLIC_HEADERS CONFIGURE_DEPENDS
-     RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/graspkit/*.hpp)
-set(_gk_hdr_srcs)
-foreach(hdr ${GRASPKIT_PUBLIC_HEADERS})
-  if(hdr MATCHES "/detail/")
-    continue()
+# Every public header compiles on its own (a compile-time check: built in the Release stage,
+# not again in the sanitizer build, where it would run nothing).
+if(NOT GRASPKIT_SANITIZE)
+  file(GLOB_RECURSE GRASPKIT_PUBLIC_HEADERS CONFIGURE_DEPENDS
+       RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/graspkit/*.hpp)
+  set(_gk_hdr_srcs)
+  foreach(hdr ${GRASPKIT_PUBLIC_HEADERS})
+    if(hdr MATCHES "/detail/")
+      continue()
+    endif()
+    string(MAKE_C_IDENTIFIER ${hdr} hid)
+    set(tu ${CMAKE_CURRENT_BINARY_DIR}/header_tu/${hid}.cpp)
+    file(CONFIGURE OUTPUT ${tu} CONTENT "#include <${hdr}>\n#include <${hdr}>\n")
+    list(APPEND _gk_hdr_srcs ${tu})
+  endforeach()
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/header_tu/main.cpp CONTENT "int main() { return 0; }\n")
+  add_executable(header_self_contained ${_gk_hdr_srcs} ${CMAKE_CURRENT_BINARY_DIR}/header_tu/main.cpp)
+  target_link_libraries(header_self_contained PRIVATE graspkit::graspkit graspkit::parallel graspkit::collision)
+  if(TARGET graspkit::io)
+    target_link_libraries(header_self_contained PRIVATE graspkit::io)
   endif()
-  string(MAKE_C_IDENTIFIER ${hdr} hid)
-  set(tu ${CMAKE_CURRENT_BINARY_DIR}/header_tu/${hid}.cpp)
-  file(CONFIGURE OUTPUT ${tu} CONTENT "#include <${hdr}>\n#include <${hdr}>\n")
-  list(APPEND _gk_hdr_srcs ${tu})
-endforeach()
-file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/header_tu/main.cpp CONTENT "int main() { return 0; }\n")
-add_executable(header_self_contained ${_gk_hdr_srcs} ${CMAKE_CURRENT_BINARY_DIR}/header_tu/main.cpp)
-target_link_libraries(header_self_contained PRIVATE graspkit::graspkit graspkit::parallel graspkit::collision)
-if(TARGET graspkit::io)
-  target_link_libraries(header_self_contained PRIVATE graspkit::io)
+  graspkit_own_target_flags(header_self_contained)
+  add_test(NAME header_self_contained COMMAND header_self_contained)
 endif()
-graspkit_own_target_flags(header_self_contained)
-add_test(NAME header_self_contained COMMAND header_self_contained)

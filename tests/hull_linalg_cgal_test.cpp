@@ -63,15 +63,30 @@ TEST(DoubleDouble, ArithmeticIsAccurateToAbout106Bits) {
     const Q qx = exact(x), qy = exact(y);
     EXPECT_LT(relative_error(exact(graspkit::detail::dd_mul(x, y)), qx * qy), tol);
     EXPECT_LT(relative_error(exact(graspkit::detail::dd_div(x, y)), qx / qy), tol);
-    const Q sum = qx + qy;
-    if (sum != Q(0)) {
-      // the sum of two double-doubles is accurate relative to the larger operand
-      const double scale = std::max(std::abs(x.hi), std::abs(y.hi));
-      const Q err = exact(graspkit::detail::dd_add(x, y)) - sum;
-      EXPECT_LT(std::abs(CGAL::to_double(err)) / scale, tol);
-      EXPECT_EQ(exact(graspkit::detail::dd_sub(x, y)),
-                -(exact(graspkit::detail::dd_add(graspkit::detail::dd_neg(x), y))));
-    }
+    // sums and differences are accurate relative to the larger operand
+    const double scale = std::max(std::abs(x.hi), std::abs(y.hi));
+    const Q add_err = exact(graspkit::detail::dd_add(x, y)) - (qx + qy);
+    EXPECT_LT(std::abs(CGAL::to_double(add_err)) / scale, tol);
+    const Q sub_err = exact(graspkit::detail::dd_sub(x, y)) - (qx - qy);
+    EXPECT_LT(std::abs(CGAL::to_double(sub_err)) / scale, tol);
+  }
+}
+
+TEST(DoubleDouble, DifferenceOfNearlyEqualValuesIsAccurate) {
+  // Cancellation: y = x + δ with δ 1e-10…1e-25 of |x|; the difference must keep its ~106-bit
+  // relative accuracy with respect to |x| (a double subtraction would keep 0 bits of δ below
+  // ulp(x)).
+  std::mt19937 rng{603};
+  for (int t = 0; t < 1000; ++t) {
+    const DoubleDouble x = graspkit::detail::two_prod(random_double(rng), random_double(rng));
+    const int k = 10 + t % 16;
+    const DoubleDouble delta =
+        graspkit::detail::two_prod(x.hi, std::ldexp(1.0 + random_double(rng) * 1e-20, -3 * k));
+    const DoubleDouble y = graspkit::detail::dd_add(x, delta);
+    const Q exact_diff = exact(x) - exact(y);
+    const Q err = exact(graspkit::detail::dd_sub(x, y)) - exact_diff;
+    EXPECT_LT(std::abs(CGAL::to_double(err)) / std::abs(x.hi), 1e-30) << "k = " << k;
+    EXPECT_NE(exact_diff, Q(0));
   }
 }
 

@@ -134,15 +134,9 @@ void expect_grasp_matches_qhull(const Eigen::MatrixXd& w, const std::string& wha
 inline constexpr unsigned kRandomGraspSeed = 8128;
 
 /// Grasps begin..end−1 of the seeded random_grasp() stream against Qhull, in double (every
-/// grasp is generated, so the stream is the same whatever subset runs).
-inline void random_grasps_vs_qhull(unsigned seed, int begin, int end) {
-  std::mt19937 rng{seed};
-  for (int i = 0; i < end; ++i) {
-    const TestGrasp g = random_grasp(rng);
-    if (i < begin || !run_case(i)) continue;
-    expect_grasp_matches_qhull<double>(g.wrenches, g.description + " #" + std::to_string(i), {});
-  }
-}
+/// grasp is generated, so the stream is the same whatever subset runs). Defined once in
+/// support/test_support.cpp.
+void random_grasps_vs_qhull(unsigned seed, int begin, int end);
 
 /// Lower-dimensional input: graspkit reports kLowerDimensional with `expected_rank`, Qhull
 /// fails with a flat simplex (QH6154), and graspkit's subspace hull (rank ≥ 2) passes the
