@@ -7,9 +7,11 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "graspkit/image/normals.hpp"
 #include "support/expect_invalid.hpp"
@@ -388,6 +390,169 @@ TEST(ImageNormalsWindow, CoherentKeepsThinObjectNormalsBoxCancels) {
   EXPECT_NEAR(coherent.normal_u(10, 16), -1.0f, 1e-6f);
   // Box: the centre column's window holds both edges with opposite gradients: G = 0.
   EXPECT_EQ(box.valid(10, 14) + box.valid(10, 15), 0);
+}
+
+#if defined(GRASPKIT_NORMALS_AVX2_DISPATCH)
+// Pass 1's AVX2 row kernels (8 lanes, dispatched at run time, no FMA) give the same bits as the
+// SSE2 ones (4 lanes) and as the per-pixel definition (depth_gradient_at(), finish_pixel()):
+// rows with holes (0, NaN, ±inf, negative), the first / last row (a missing neighbour row), with
+// and without the r = 0 finish, widths with vector tails. invalid_span() contains every missing
+// column with both instruction sets.
+TEST(ImageNormalsDispatch, Avx2RowKernelsAreBitIdenticalToSse2AndTheDefinition) {
+  namespace gd = graspkit::detail;
+  if (!gd::cpu_has_avx2()) GTEST_SKIP() << "CPU without AVX2";
+  std::mt19937 rng{kSeed + 13};
+  std::uniform_real_distribution<float> z(0.5f, 0.7f);
+  std::uniform_int_distribution<int> coin(0, 24);
+  const float inf = std::numeric_limits<float>::infinity();
+  for (const int w : {10, 17, 45, 64}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      graspkit::ImageX<float> depth(3, w);
+      for (Eigen::Index i = 0; i < depth.size(); ++i) {
+        const int c = coin(rng);
+        depth.data()[i] = c == 0   ? 0.0f
+                          : c == 1 ? std::numeric_limits<float>::quiet_NaN()
+                          : c == 2 ? (trial % 2 ? inf : -inf)
+                          : c == 3 ? -0.3f
+                                   : z(rng);
+      }
+      const float* r0 = depth.data();
+      const float* r1 = r0 + w;
+      const float* r2 = r1 + w;
+      Eigen::Index b_sse = 0, e_sse = 0, b_avx = 0, e_avx = 0;
+      gd::invalid_span_lanes<gd::Sse2Float>(r1, w, b_sse, e_sse);
+      gd::invalid_span_lanes_avx2<gd::Avx2Float>(r1, w, b_avx, e_avx);
+      for (int u = 0; u < w; ++u) {
+        if (gd::depth_ok(r1[u])) continue;
+        EXPECT_TRUE(b_sse <= u && u < e_sse) << u;
+        EXPECT_TRUE(b_avx <= u && u < e_avx) << u;
+      }
+      // top = false / bottom = false: the image is rows 1..2 / 0..1 (row 1 = the kernel's row).
+      for (const auto& tb : {std::array<bool, 2>{true, true}, std::array<bool, 2>{false, true},
+                             std::array<bool, 2>{true, false}}) {
+        const bool top = tb[0], bottom = tb[1];
+        const graspkit::ImageX<float> image = depth.middleRows(top ? 0 : 1, top && bottom ? 3 : 2);
+        const gd::DepthRef<float> ref(image);
+        const Eigen::Index row = top ? 1 : 0;
+        for (const bool finish : {false, true}) {
+          const float ming = trial % 3 == 0 ? 2e-3f : 0.0f;
+          std::array<std::vector<float>, 4> a, b;
+          for (auto* x : {&a, &b})
+            for (auto& buffer : *x) buffer.assign(static_cast<std::size_t>(w), -1.0f);
+          std::vector<std::uint8_t> va(static_cast<std::size_t>(w), 7), vb = va;
+          // The span [0, w): every chunk is tested (the kernels' contract for rows with holes).
+          if (finish) {
+            gd::sobel_row_lanes<true, gd::Sse2Float>(r0, r1, r2, top, bottom, w, 0, w, ming,
+                                                     a[0].data(), a[1].data(), a[2].data(),
+                                                     a[3].data(), va.data());
+            gd::sobel_row_lanes_avx2<true, gd::Avx2Float>(r0, r1, r2, top, bottom, w, 0, w, ming,
+                                                          b[0].data(), b[1].data(), b[2].data(),
+                                                          b[3].data(), vb.data());
+          } else {
+            gd::sobel_row_lanes<false, gd::Sse2Float>(r0, r1, r2, top, bottom, w, 0, w, ming,
+                                                      a[0].data(), a[1].data(), a[2].data(),
+                                                      a[3].data(), va.data());
+            gd::sobel_row_lanes_avx2<false, gd::Avx2Float>(r0, r1, r2, top, bottom, w, 0, w, ming,
+                                                           b[0].data(), b[1].data(), b[2].data(),
+                                                           b[3].data(), vb.data());
+          }
+          for (int k = 0; k < 4; ++k) {
+            EXPECT_EQ(std::memcmp(a[k].data(), b[k].data(), a[k].size() * sizeof(float)), 0)
+                << "w " << w << " output " << k;
+          }
+          EXPECT_EQ(va, vb) << "w " << w;
+          for (int u = 1; u + 1 < w; ++u) {
+            float gu = 0, gv = 0;
+            if (!gd::depth_gradient_at(ref, u, row, gu, gv)) gu = gv = 0;
+            ASSERT_EQ(b[0][u], gu) << "w " << w << " u " << u << " top " << top << bottom;
+            ASSERT_EQ(b[1][u], gv) << "w " << w << " u " << u << " top " << top << bottom;
+            if (!finish) continue;
+            float nu = 0, nv = 0;
+            std::uint8_t valid = 0;
+            gd::finish_pixel(image(row, u), gu, gv, gu, gv, ming, nu, nv, valid);
+            ASSERT_EQ(b[2][u], nu) << u;
+            ASSERT_EQ(b[3][u], nv) << u;
+            ASSERT_EQ(vb[u], valid) << u;
+          }
+        }
+      }
+    }
+  }
+}
+#endif
+
+// Bitwise equality (distinguishes +0 from −0 and compares NaN payloads).
+template <typename T>
+bool same_bits(const T& a, const T& b) {
+  return std::memcmp(&a, &b, sizeof(T)) == 0;
+}
+
+// One hole (0, NaN, ±inf, a negative depth, −0) at every pixel of small images, through the
+// public map, r = 0 and 1: every output equals the per-pixel definition bit for bit
+// (depth_gradient_at() for the gradients; at r = 0 finish_pixel() on them, at r = 1 the local
+// gradient_normal_at()). The widths put W − 2 below, at and between 1 and 2 vector lengths for
+// L = 2, 4 and 8, so a hole at a chunk or span boundary, in column 0 / W − 1 and in the first /
+// last row exercises the missing-range skip (rows whose span misses a chunk take the fast path)
+// and the three-row span union. Not under the AVX2-dispatch macro: on any CPU it checks the
+// kernels the build selects (AVX2 or SSE2 float, SSE2 double, or the scalar rows).
+TYPED_TEST(ImageNormals, SingleHoleAtEveryPixelMatchesTheDefinitionBitForBit) {
+  using S = TypeParam;
+  namespace gd = graspkit::detail;
+  const S holes[] = {S(0),
+                     std::numeric_limits<S>::quiet_NaN(),
+                     std::numeric_limits<S>::infinity(),
+                     -std::numeric_limits<S>::infinity(),
+                     S(-0.5),
+                     -S(0)};
+  std::mt19937 rng{kSeed + 29};
+  std::uniform_real_distribution<double> z(0.5, 0.7);
+  long images = 0;
+  for (const int w : {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 17, 18, 19, 33}) {
+    for (int h = 1; h <= 4; ++h) {
+      // hole = −1: no hole (every chunk takes the fast path).
+      for (int hole = -1; hole < w * h; ++hole) {
+        for (int k = 0; k < (hole < 0 ? 1 : 6); ++k) {
+          graspkit::ImageX<S> depth(h, w);
+          for (Eigen::Index i = 0; i < depth.size(); ++i) depth.data()[i] = static_cast<S>(z(rng));
+          if (hole >= 0) depth.data()[hole] = holes[k];
+          const gd::DepthRef<S> ref(depth);
+          for (const int r : {0, 1}) {
+            graspkit::NormalOptions<S> o;
+            o.smoothing_radius = r;
+            o.min_gradient = S(0);
+            const auto g = graspkit::depth_gradient_normals(depth, o);
+            ++images;
+            for (int v = 0; v < h; ++v) {
+              for (int u = 0; u < w; ++u) {
+                S gu = 0, gv = 0;
+                if (!gd::depth_gradient_at(ref, u, v, gu, gv)) gu = gv = 0;
+                S nu = 0, nv = 0;
+                std::uint8_t valid = 0;
+                if (r == 0) {
+                  gd::finish_pixel(depth(v, u), gu, gv, gu, gv, S(0), nu, nv, valid);
+                } else {
+                  valid = gd::gradient_normal_at(ref, u, v, r, S(0), nu, nv) ? 1 : 0;
+                  if (!valid) nu = nv = 0;
+                }
+                const bool ok = same_bits(g.gradient_u(v, u), gu) &&
+                                same_bits(g.gradient_v(v, u), gv) &&
+                                same_bits(g.normal_u(v, u), nu) &&
+                                same_bits(g.normal_v(v, u), nv) && g.valid(v, u) == valid;
+                ASSERT_TRUE(ok) << "w " << w << " h " << h << " hole " << hole << " value #" << k
+                                << " r " << r << " at (u, v) = (" << u << ", " << v << "): map g ("
+                                << g.gradient_u(v, u) << ", " << g.gradient_v(v, u) << ") n ("
+                                << g.normal_u(v, u) << ", " << g.normal_v(v, u) << ") valid "
+                                << int{g.valid(v, u)} << "; definition g (" << gu << ", " << gv
+                                << ") n (" << nu << ", " << nv << ") valid " << int{valid};
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+  // Per width: sum over h = 1..4 of (1 + 6 w h) images, times 2 radii; the widths sum to 178.
+  EXPECT_EQ(images, 2 * (17 * 4 + 6 * 10 * 178));
 }
 
 TEST(ImageNormalsBadInput, ThrowsNamingTheValue) {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -528,22 +529,6 @@ inline void window_sums_strip(const Scalar* gu_data, const Scalar* gv_data, Eige
   ei::pstoreu(sv_out + u + kP, sv1);
 }
 
-/// Sobel fast-path gradients of the columns [1, w − 1) of one row from its rows above (r0),
-/// at (r1) and below (r2): the expression of depth_gradient_fast() per element (the compiler
-/// vectorises the loop; IEEE operations element by element, so any vector width gives the same
-/// values).
-template <typename Scalar>
-inline void sobel_row(const Scalar* r0, const Scalar* r1, const Scalar* r2, Eigen::Index w,
-                      Scalar* gur, Scalar* gvr) noexcept {
-  for (Eigen::Index u = 1; u + 1 < w; ++u) {
-    gur[u] =
-        ((r0[u + 1] - r0[u - 1]) + Scalar(2) * (r1[u + 1] - r1[u - 1]) + (r2[u + 1] - r2[u - 1])) /
-        Scalar(8);
-    gvr[u] = ((r2[u - 1] - r0[u - 1]) + Scalar(2) * (r2[u] - r0[u]) + (r2[u + 1] - r0[u + 1])) /
-             Scalar(8);
-  }
-}
-
 /// Column sums of the box pass: out[u] = (((a_0[u] + a_1[u]) + …) + a_{n−1}[u]) for the rows
 /// a_i = base + (first + i) · w, i < n (n ≥ 1; the first term alone equals 0 + it: gradients are
 /// never −0).
@@ -581,15 +566,9 @@ inline void box_rows(const Scalar* c, Eigen::Index ib, Eigen::Index ie, Eigen::I
 /// True when the CPU supports AVX2 (libgcc's CPU model, read per call: no state of ours).
 [[nodiscard]] inline bool cpu_has_avx2() noexcept { return __builtin_cpu_supports("avx2"); }
 
-/// sobel_row(), box_columns() and box_rows() for float, compiled for AVX2: `flatten` inlines the
-/// generic loop, which the compiler then vectorises with 8 lanes (the same IEEE operations per
-/// element, so the same values as the SSE2 and scalar builds of the loop).
-GRASPKIT_DETAIL_TARGET_AVX2 __attribute__((flatten)) inline void sobel_row_avx2(
-    const float* r0, const float* r1, const float* r2, Eigen::Index w, float* gur,
-    float* gvr) noexcept {
-  sobel_row(r0, r1, r2, w, gur, gvr);
-}
-
+/// box_columns() and box_rows() for float, compiled for AVX2: `flatten` inlines the generic loop,
+/// which the compiler then vectorises with 8 lanes (the same IEEE operations per element, so the
+/// same values as the SSE2 and scalar builds of the loop).
 GRASPKIT_DETAIL_TARGET_AVX2 __attribute__((flatten)) inline void box_columns_avx2(
     const float* base, Eigen::Index first, Eigen::Index n, Eigen::Index w, float* out) noexcept {
   box_columns(base, first, n, w, out);
@@ -631,8 +610,11 @@ struct Sse2Float {
   static Real div(Real a, Real b) noexcept { return _mm_div_ps(a, b); }
   static Real sqrt(Real a) noexcept { return _mm_sqrt_ps(a); }
   static Real max(Real a, Real b) noexcept { return _mm_max_ps(a, b); }
+  static Real min(Real a, Real b) noexcept { return _mm_min_ps(a, b); }
   static Real bit_and(Real a, Real b) noexcept { return _mm_and_ps(a, b); }
   static Real bit_xor(Real a, Real b) noexcept { return _mm_xor_ps(a, b); }
+  static Real bit_or(Real a, Real b) noexcept { return _mm_or_ps(a, b); }
+  static Real bit_andnot(Real a, Real b) noexcept { return _mm_andnot_ps(a, b); }  ///< ~a & b
   static Real lt(Real a, Real b) noexcept { return _mm_cmplt_ps(a, b); }  ///< lanes 0 / all ones
   static Real le(Real a, Real b) noexcept { return _mm_cmple_ps(a, b); }
   static int movemask(Real m) noexcept { return _mm_movemask_ps(m); }  ///< bit k = lane k's sign
@@ -654,7 +636,7 @@ struct Sse2Float {
   }
 };
 
-/// SSE2, 2 doubles (the operations finish_row_lanes() uses).
+/// SSE2, 2 doubles (the operations finish_row_lanes() and sobel_row_lanes() use).
 struct Sse2Double {
   using Scalar = double;
   using Real = __m128d;
@@ -664,13 +646,18 @@ struct Sse2Double {
   static Real set1(double x) noexcept { return _mm_set1_pd(x); }
   static Real zero() noexcept { return _mm_setzero_pd(); }
   static Real add(Real a, Real b) noexcept { return _mm_add_pd(a, b); }
+  static Real sub(Real a, Real b) noexcept { return _mm_sub_pd(a, b); }
   static Real mul(Real a, Real b) noexcept { return _mm_mul_pd(a, b); }
+  static Real min(Real a, Real b) noexcept { return _mm_min_pd(a, b); }
   static Real div(Real a, Real b) noexcept { return _mm_div_pd(a, b); }
   static Real sqrt(Real a) noexcept { return _mm_sqrt_pd(a); }
   static Real bit_and(Real a, Real b) noexcept { return _mm_and_pd(a, b); }
   static Real bit_xor(Real a, Real b) noexcept { return _mm_xor_pd(a, b); }
+  static Real bit_or(Real a, Real b) noexcept { return _mm_or_pd(a, b); }
+  static Real bit_andnot(Real a, Real b) noexcept { return _mm_andnot_pd(a, b); }
   static Real lt(Real a, Real b) noexcept { return _mm_cmplt_pd(a, b); }
   static Real le(Real a, Real b) noexcept { return _mm_cmple_pd(a, b); }
+  static int movemask(Real m) noexcept { return _mm_movemask_pd(m); }
   static void store_mask_bytes(std::uint8_t* out, Real m) noexcept {
     const int bits = _mm_movemask_pd(m);
     out[0] = static_cast<std::uint8_t>(bits & 1);
@@ -722,11 +709,20 @@ struct Avx2Float {
   GRASPKIT_DETAIL_TARGET_AVX2 static Real max(Real a, Real b) noexcept {
     return _mm256_max_ps(a, b);
   }
+  GRASPKIT_DETAIL_TARGET_AVX2 static Real min(Real a, Real b) noexcept {
+    return _mm256_min_ps(a, b);
+  }
   GRASPKIT_DETAIL_TARGET_AVX2 static Real bit_and(Real a, Real b) noexcept {
     return _mm256_and_ps(a, b);
   }
   GRASPKIT_DETAIL_TARGET_AVX2 static Real bit_xor(Real a, Real b) noexcept {
     return _mm256_xor_ps(a, b);
+  }
+  GRASPKIT_DETAIL_TARGET_AVX2 static Real bit_or(Real a, Real b) noexcept {
+    return _mm256_or_ps(a, b);
+  }
+  GRASPKIT_DETAIL_TARGET_AVX2 static Real bit_andnot(Real a, Real b) noexcept {
+    return _mm256_andnot_ps(a, b);
   }
   GRASPKIT_DETAIL_TARGET_AVX2 static Real lt(Real a, Real b) noexcept {
     return _mm256_cmp_ps(a, b, _CMP_LT_OQ);
@@ -789,7 +785,183 @@ GRASPKIT_DETAIL_FINISH_ROW_LANES(, finish_row_lanes)
 GRASPKIT_DETAIL_FINISH_ROW_LANES(GRASPKIT_DETAIL_TARGET_AVX2, finish_row_lanes_avx2)
 #endif
 #undef GRASPKIT_DETAIL_FINISH_ROW_LANES
+
+/// depth_gradient_at() for the S::kLanes pixels u .. u + S::kLanes − 1 of one row (1 ≤ u,
+/// u + S::kLanes < w), from the depth rows above (r0), at (r1) and below (r2); `top` / `bottom`
+/// are all-ones lanes, or zero when that row is outside the image (its pointer is then any
+/// readable row). Each line's difference and length are selected with masks (a missing line adds
+/// +0 to the sums, which are never −0: bit-identical to skipping it), G = Σ wᵢ Δzᵢ / Σ wᵢ lenᵢ
+/// with the same operations; with kFinish also the normal and validity (finish_pixel()).
+#define GRASPKIT_DETAIL_SOBEL_GENERAL_LANES(ATTRIBUTES, NAME)                                      \
+  template <bool kFinish, typename S, typename T = typename S::Scalar>                             \
+  ATTRIBUTES inline void NAME(const T* r0, const T* r1, const T* r2, typename S::Real top,         \
+                              typename S::Real bottom, Eigen::Index u, T min_gradient, T* gur,     \
+                              T* gvr, T* nur, T* nvr, std::uint8_t* valr) noexcept {               \
+    using Real = typename S::Real;                                                                 \
+    const Real zero = S::zero(), one = S::set1(T(1)), two = S::set1(T(2));                         \
+    const Real maxv = S::set1(std::numeric_limits<T>::max());                                      \
+    const T* rows[3] = {r0, r1, r2};                                                               \
+    const Real inside[3] = {top, S::le(zero, zero), bottom};                                       \
+    Real z[3][3], k[3][3]; /* depths and depth_ok() masks, [row][column] */                        \
+    for (int i = 0; i < 3; ++i) {                                                                  \
+      for (int j = 0; j < 3; ++j) {                                                                \
+        z[i][j] = S::load(rows[i] + u - 1 + j);                                                    \
+        k[i][j] = S::bit_and(inside[i], S::bit_and(S::lt(zero, z[i][j]), S::le(z[i][j], maxv)));   \
+      }                                                                                            \
+    }                                                                                              \
+    Real su = zero, sv = zero, lu = zero, lv = zero;                                               \
+    for (int i = 0; i < 3; ++i) {                                                                  \
+      const Real wi = i == 1 ? two : one;                                                          \
+      for (int axis = 0; axis < 2; ++axis) { /* u: row i, v: column i (values at −1, 0, +1) */   \
+        const Real zm = axis == 0 ? z[i][0] : z[0][i], km = axis == 0 ? k[i][0] : k[0][i];         \
+        const Real z0 = axis == 0 ? z[i][1] : z[1][i], kc = axis == 0 ? k[i][1] : k[1][i];         \
+        const Real zp = axis == 0 ? z[i][2] : z[2][i], kp = axis == 0 ? k[i][2] : k[2][i];         \
+        const Real both = S::bit_and(km, kp);                                                      \
+        const Real cp = S::bit_andnot(both, S::bit_and(kc, kp));                                   \
+        const Real cm = S::bit_andnot(kp, S::bit_and(kc, km));                                     \
+        const Real num =                                                                           \
+            S::bit_or(S::bit_or(S::bit_and(both, S::sub(zp, zm)), S::bit_and(cp, S::sub(zp, z0))), \
+                      S::bit_and(cm, S::sub(z0, zm)));                                             \
+        const Real len = S::bit_or(S::bit_and(both, two), S::bit_and(S::bit_or(cp, cm), one));     \
+        if (axis == 0) {                                                                           \
+          su = S::add(su, S::mul(wi, num));                                                        \
+          lu = S::add(lu, S::mul(wi, len));                                                        \
+        } else {                                                                                   \
+          sv = S::add(sv, S::mul(wi, num));                                                        \
+          lv = S::add(lv, S::mul(wi, len));                                                        \
+        }                                                                                          \
+      }                                                                                            \
+    }                                                                                              \
+    const Real centre = k[1][1];                                                                   \
+    const Real gu = S::bit_and(S::bit_and(centre, S::lt(zero, lu)), S::div(su, lu));               \
+    const Real gv = S::bit_and(S::bit_and(centre, S::lt(zero, lv)), S::div(sv, lv));               \
+    S::store(gur + u, gu);                                                                         \
+    S::store(gvr + u, gv);                                                                         \
+    if constexpr (kFinish) {                                                                       \
+      const Real ming = S::set1(min_gradient), sign = S::set1(-T(0));                              \
+      const Real g = S::sqrt(S::add(S::mul(gu, gu), S::mul(gv, gv)));                              \
+      const Real keep = S::bit_and(centre, S::bit_and(S::lt(ming, g), S::lt(zero, g)));            \
+      S::store(nur + u, S::bit_and(keep, S::div(S::bit_xor(gu, sign), g)));                        \
+      S::store(nvr + u, S::bit_and(keep, S::div(S::bit_xor(gv, sign), g)));                        \
+      S::store_mask_bytes(valr + u, keep);                                                         \
+    }                                                                                              \
+  }
+
+/// Pass 1 of the map for the interior columns [1, w − 1) of one row (w − 2 ≥ S::kLanes),
+/// S::kLanes pixels at a time (the last chunk overlapping its neighbour; recomputing a pixel
+/// gives the same values). Inside rows (top and bottom): the Sobel fast-path expression of
+/// depth_gradient_fast() (x / 8 = x · 0.125 exactly) and, with kFinish (r = 0), the normal and
+/// validity of finish_pixel() from the gradients still in registers. Only a chunk whose 3 × 3
+/// neighbourhoods meet the columns [bad_begin, bad_end) (where the three rows may hold a missing
+/// depth) is tested: when one of its pixels has a 3 × 3 depth that is not valid (0 < z ≤ max:
+/// the minimum is > 0 and the sum ≤ max, since a NaN makes the sum NaN and an infinity makes it
+/// infinite or NaN; a finite sum that overflows is only a needless fallback) the chunk is
+/// recomputed by GENERAL (the missing-aware lanes above). The first and last row (top or bottom
+/// false) use GENERAL throughout.
+#define GRASPKIT_DETAIL_SOBEL_ROW_LANES(ATTRIBUTES, NAME, GENERAL)                                \
+  template <bool kFinish, typename S, typename T = typename S::Scalar>                            \
+  ATTRIBUTES inline void NAME(const T* r0, const T* r1, const T* r2, bool top, bool bottom,       \
+                              Eigen::Index w, Eigen::Index bad_begin, Eigen::Index bad_end,       \
+                              T min_gradient, T* gur, T* gvr, T* nur, T* nvr,                     \
+                              std::uint8_t* valr) noexcept {                                      \
+    using Real = typename S::Real;                                                                \
+    constexpr int kAll = (1 << S::kLanes) - 1;                                                    \
+    const Real zero = S::zero(), maxv = S::set1(std::numeric_limits<T>::max());                   \
+    const Real two = S::set1(T(2)), eighth = S::set1(T(0.125));                                   \
+    const Real ming = S::set1(min_gradient), sign = S::set1(-T(0));                               \
+    const Real all = S::le(zero, zero);                                                           \
+    const Eigen::Index last = w - 1 - S::kLanes; /* start of the last chunk */                    \
+    if (!(top && bottom)) {                                                                       \
+      const Real t = top ? all : zero, b = bottom ? all : zero;                                   \
+      for (Eigen::Index u = 1;; u += S::kLanes) {                                                 \
+        if (u > last) u = last;                                                                   \
+        GENERAL<kFinish, S>(r0, r1, r2, t, b, u, min_gradient, gur, gvr, nur, nvr, valr);         \
+        if (u == last) break;                                                                     \
+      }                                                                                           \
+      return;                                                                                     \
+    }                                                                                             \
+    for (Eigen::Index u = 1;; u += S::kLanes) {                                                   \
+      if (u > last) u = last;                                                                     \
+      const Real a0 = S::load(r0 + u - 1), a1 = S::load(r0 + u), a2 = S::load(r0 + u + 1);        \
+      const Real b0 = S::load(r1 + u - 1), b1 = S::load(r1 + u), b2 = S::load(r1 + u + 1);        \
+      const Real c0 = S::load(r2 + u - 1), c1 = S::load(r2 + u), c2 = S::load(r2 + u + 1);        \
+      bool fast = true;                                                                           \
+      if (u <= bad_end && u + S::kLanes >= bad_begin) { /* [u − 1, u + kLanes] meets them */    \
+        const Real lo = S::min(S::min(S::min(a0, a1), S::min(a2, b0)),                            \
+                               S::min(S::min(b1, b2), S::min(S::min(c0, c1), c2)));               \
+        const Real sum = S::add(S::add(S::add(a0, a1), S::add(a2, b0)),                           \
+                                S::add(S::add(b1, b2), S::add(S::add(c0, c1), c2)));              \
+        fast = S::movemask(S::bit_and(S::lt(zero, lo), S::le(sum, maxv))) == kAll;                \
+      }                                                                                           \
+      if (!fast) {                                                                                \
+        GENERAL<kFinish, S>(r0, r1, r2, all, all, u, min_gradient, gur, gvr, nur, nvr, valr);     \
+      } else {                                                                                    \
+        const Real gu = S::mul(                                                                   \
+            S::add(S::add(S::sub(a2, a0), S::mul(two, S::sub(b2, b0))), S::sub(c2, c0)), eighth); \
+        const Real gv = S::mul(                                                                   \
+            S::add(S::add(S::sub(c0, a0), S::mul(two, S::sub(c1, a1))), S::sub(c2, a2)), eighth); \
+        S::store(gur + u, gu);                                                                    \
+        S::store(gvr + u, gv);                                                                    \
+        if constexpr (kFinish) { /* G = g(p), |G| = |g(p)|; every depth is valid */               \
+          const Real g = S::sqrt(S::add(S::mul(gu, gu), S::mul(gv, gv)));                         \
+          const Real keep = S::bit_and(S::lt(ming, g), S::lt(zero, g));                           \
+          S::store(nur + u, S::bit_and(keep, S::div(S::bit_xor(gu, sign), g))); /* -g / |g| */    \
+          S::store(nvr + u, S::bit_and(keep, S::div(S::bit_xor(gv, sign), g)));                   \
+          S::store_mask_bytes(valr + u, keep);                                                    \
+        }                                                                                         \
+      }                                                                                           \
+      if (u == last) break;                                                                       \
+    }                                                                                             \
+  }
+
+/// invalid_span() for a row of w ≥ S::kLanes depths, S::kLanes at a time (the last chunk
+/// overlapping its neighbour): a chunk with a depth that is not valid (depth_ok()) widens the span.
+#define GRASPKIT_DETAIL_INVALID_SPAN_LANES(ATTRIBUTES, NAME)                     \
+  template <typename S, typename T = typename S::Scalar>                         \
+  ATTRIBUTES inline void NAME(const T* row, Eigen::Index w, Eigen::Index& begin, \
+                              Eigen::Index& end) noexcept {                      \
+    using Real = typename S::Real;                                               \
+    constexpr int kAll = (1 << S::kLanes) - 1;                                   \
+    const Real zero = S::zero(), maxv = S::set1(std::numeric_limits<T>::max());  \
+    const Eigen::Index last = w - S::kLanes;                                     \
+    begin = w;                                                                   \
+    end = 0;                                                                     \
+    for (Eigen::Index u = 0;; u += S::kLanes) {                                  \
+      if (u > last) u = last;                                                    \
+      const Real z = S::load(row + u);                                           \
+      if (S::movemask(S::bit_and(S::lt(zero, z), S::le(z, maxv))) != kAll) {     \
+        if (u < begin) begin = u;                                                \
+        end = u + S::kLanes;                                                     \
+      }                                                                          \
+      if (u == last) break;                                                      \
+    }                                                                            \
+  }
+
+GRASPKIT_DETAIL_INVALID_SPAN_LANES(, invalid_span_lanes)
+GRASPKIT_DETAIL_SOBEL_GENERAL_LANES(, sobel_general_lanes)
+GRASPKIT_DETAIL_SOBEL_ROW_LANES(, sobel_row_lanes, sobel_general_lanes)
+#if defined(GRASPKIT_NORMALS_AVX2_DISPATCH)
+GRASPKIT_DETAIL_INVALID_SPAN_LANES(GRASPKIT_DETAIL_TARGET_AVX2, invalid_span_lanes_avx2)
+GRASPKIT_DETAIL_SOBEL_GENERAL_LANES(GRASPKIT_DETAIL_TARGET_AVX2, sobel_general_lanes_avx2)
+GRASPKIT_DETAIL_SOBEL_ROW_LANES(GRASPKIT_DETAIL_TARGET_AVX2, sobel_row_lanes_avx2,
+                                sobel_general_lanes_avx2)
 #endif
+#undef GRASPKIT_DETAIL_SOBEL_ROW_LANES
+#undef GRASPKIT_DETAIL_SOBEL_GENERAL_LANES
+#undef GRASPKIT_DETAIL_INVALID_SPAN_LANES
+#endif
+
+/// Final step of the map for one pixel: n = −G/|G| (valid = 1) when the depth z is valid,
+/// |g(p)| > min_gradient and |G| > 0, else n = 0 and valid = 0 (window_pixel()'s expressions).
+template <typename Scalar>
+inline void finish_pixel(Scalar z, Scalar pu, Scalar pv, Scalar su, Scalar sv, Scalar min_gradient,
+                         Scalar& nu, Scalar& nv, std::uint8_t& valid) noexcept {
+  nu = 0;
+  nv = 0;
+  valid = 0;
+  if (!depth_ok(z) || !(norm2(pu, pv) > min_gradient)) return;
+  if (finish_normal(su, sv, nu, nv)) valid = 1;
+}
 
 /// Final step of the map for the pixels [u_begin, u_end) of one row, from the window sums: the
 /// scalar expressions of window_pixel() / finish_normal(); vectorised with SSE2 (whose sqrt and
@@ -817,26 +989,110 @@ inline void finish_row(const Scalar* drow, const Scalar* pu_row, const Scalar* p
   }
 #endif
   for (; u < u_end; ++u) {
-    nu_row[u] = 0;
-    nv_row[u] = 0;
-    valid_row[u] = 0;
-    if (!depth_ok(drow[u]) || !(norm2(pu_row[u], pv_row[u]) > min_gradient)) continue;
-    Scalar nu = 0, nv = 0;
-    if (finish_normal(su[u], sv[u], nu, nv)) {
-      nu_row[u] = nu;
-      nv_row[u] = nv;
-      valid_row[u] = 1;
-    }
+    finish_pixel(drow[u], pu_row[u], pv_row[u], su[u], sv[u], min_gradient, nu_row[u], nv_row[u],
+                 valid_row[u]);
   }
 }
 
-/// The map. Pass 1: gradients, the Sobel fast-path expression over whole rows (vectorised by the
-/// compiler, no per-pixel branch; AVX2 when dispatched), then the pixels whose 3 × 3
-/// neighbourhood is not all valid (or on the border) are recomputed with depth_gradient_at()
-/// (found by a byte mask scanned 8 pixels at a time; rows without a missing neighbour skip the
-/// scan). r = 0: each row is finished right behind pass 1. kBox: separable column and row sums.
-/// kCoherent: window sums in register-blocked packets over the interior and window_pixel() at
-/// the border. Results are bit-identical to the per-pixel definitions.
+/// The columns [begin, end) of one depth row (w ≥ 1) outside which every depth is valid, to
+/// S::kLanes columns (begin = w, end = 0 when the whole row is valid); vectorised as
+/// invalid_span_lanes() when the row holds a vector.
+template <typename Scalar>
+inline void invalid_span(const Scalar* row, Eigen::Index w, Eigen::Index& begin,
+                         Eigen::Index& end) noexcept {
+#if defined(__SSE2__)
+  if constexpr (std::is_same_v<Scalar, float>) {
+#if defined(GRASPKIT_NORMALS_AVX2_DISPATCH)
+    if (w >= Avx2Float::kLanes && cpu_has_avx2()) {
+      invalid_span_lanes_avx2<Avx2Float>(row, w, begin, end);
+      return;
+    }
+#endif
+    if (w >= Sse2Float::kLanes) {
+      invalid_span_lanes<Sse2Float>(row, w, begin, end);
+      return;
+    }
+  } else if constexpr (std::is_same_v<Scalar, double>) {
+    if (w >= Sse2Double::kLanes) {
+      invalid_span_lanes<Sse2Double>(row, w, begin, end);
+      return;
+    }
+  }
+#endif
+  begin = w;
+  end = 0;
+  for (Eigen::Index u = 0; u < w; ++u) {
+    if (depth_ok(row[u])) continue;
+    begin = std::min(begin, u);
+    end = u + 1;
+  }
+}
+
+/// Pass 1 of the map for one row: the gradients and, with `finish` (r = 0), the normals and
+/// validity of the columns [1, w − 1), from the depth rows above (r0), at (r1) and below (r2);
+/// `top` / `bottom` false when that row is outside the image (its pointer is then any readable
+/// row, e.g. r1); the three rows' depths are valid outside the columns [bad_begin, bad_end).
+/// Vectorised (AVX2 when dispatched, SSE2): bit-identical to depth_gradient_at() and
+/// finish_pixel(). @return false when the row is too narrow for a vector (or there is no SSE2):
+/// nothing is written, the caller uses the scalar path.
+template <typename Scalar>
+inline bool sobel_row(const Scalar* r0, const Scalar* r1, const Scalar* r2, bool top, bool bottom,
+                      Eigen::Index w, Eigen::Index bad_begin, Eigen::Index bad_end, bool finish,
+                      Scalar min_gradient, Scalar* gur, Scalar* gvr, Scalar* nur, Scalar* nvr,
+                      std::uint8_t* valr) noexcept {
+#if defined(__SSE2__)
+  if constexpr (std::is_same_v<Scalar, float>) {
+#if defined(GRASPKIT_NORMALS_AVX2_DISPATCH)
+    if (w - 2 >= Avx2Float::kLanes && cpu_has_avx2()) {
+      if (finish) {
+        sobel_row_lanes_avx2<true, Avx2Float>(r0, r1, r2, top, bottom, w, bad_begin, bad_end,
+                                              min_gradient, gur, gvr, nur, nvr, valr);
+      } else {
+        sobel_row_lanes_avx2<false, Avx2Float>(r0, r1, r2, top, bottom, w, bad_begin, bad_end,
+                                               min_gradient, gur, gvr, nur, nvr, valr);
+      }
+      return true;
+    }
+#endif
+    if (w - 2 >= Sse2Float::kLanes) {
+      if (finish) {
+        sobel_row_lanes<true, Sse2Float>(r0, r1, r2, top, bottom, w, bad_begin, bad_end,
+                                         min_gradient, gur, gvr, nur, nvr, valr);
+      } else {
+        sobel_row_lanes<false, Sse2Float>(r0, r1, r2, top, bottom, w, bad_begin, bad_end,
+                                          min_gradient, gur, gvr, nur, nvr, valr);
+      }
+      return true;
+    }
+  } else if constexpr (std::is_same_v<Scalar, double>) {
+    if (w - 2 >= Sse2Double::kLanes) {
+      if (finish) {
+        sobel_row_lanes<true, Sse2Double>(r0, r1, r2, top, bottom, w, bad_begin, bad_end,
+                                          min_gradient, gur, gvr, nur, nvr, valr);
+      } else {
+        sobel_row_lanes<false, Sse2Double>(r0, r1, r2, top, bottom, w, bad_begin, bad_end,
+                                           min_gradient, gur, gvr, nur, nvr, valr);
+      }
+      return true;
+    }
+  }
+#else
+  (void)r0, (void)r1, (void)r2, (void)top, (void)bottom, (void)w, (void)bad_begin, (void)bad_end;
+  (void)finish, (void)min_gradient;
+  (void)gur, (void)gvr, (void)nur, (void)nvr, (void)valr;
+#endif
+  return false;
+}
+
+/// The map. Pass 1, row by row (sobel_row()): the Sobel fast-path gradients of the pixels whose
+/// 3 × 3 depths are all valid, their validity tested in the same vector pass; chunks that fail
+/// the test and the first / last rows use the vector missing-aware formula
+/// (sobel_general_lanes). Only the columns 0 and W − 1 and rows too narrow for a vector are
+/// scalar (depth_gradient_fast(), i.e. depth_gradient_at() where a depth is missing). r = 0:
+/// the window is the pixel itself, so the normals are finished in the same pass (the gradients
+/// are still in registers). kBox: separable column and row sums. kCoherent: window sums in
+/// register-blocked packets over the interior and window_pixel() at the border. Results are
+/// bit-identical to the per-pixel definitions.
 template <typename Scalar>
 void gradient_normals_into(const DepthRef<Scalar>& depth, const NormalOptions<Scalar>& options,
                            const char* fn, GradientNormals<Scalar>& out) {
@@ -852,90 +1108,43 @@ void gradient_normals_into(const DepthRef<Scalar>& depth, const NormalOptions<Sc
   out.valid.resize(h, w);
   Scalar* gu_data = out.gradient_u.data();
   Scalar* gv_data = out.gradient_v.data();
-  std::uint8_t* ok_data = out.valid.data();  // scratch: depth validity until pass 2
-  std::vector<std::uint8_t> row_all(static_cast<std::size_t>(h));  // 1: the whole row is valid
-  for (Eigen::Index v = 0; v < h; ++v) {
-    const Scalar* drow = depth.data() + v * ds;
-    std::uint8_t* ok = ok_data + v * w;
-    const Scalar zmax = std::numeric_limits<Scalar>::max();
-    std::uint8_t all = 1;
-    for (Eigen::Index u = 0; u < w; ++u) {  // depth_ok() in a form the compiler vectorises
-      ok[u] = static_cast<std::uint8_t>((drow[u] > 0) & (drow[u] <= zmax));
-      all &= ok[u];
-    }
-    row_all[static_cast<std::size_t>(v)] = all;
-  }
-  auto general = [&](Eigen::Index u, Eigen::Index v) {
-    Scalar gu = 0, gv = 0;
-    if (!depth_gradient_at(depth, u, v, gu, gv)) gu = gv = 0;
-    gu_data[v * w + u] = gu;
-    gv_data[v * w + u] = gv;
-  };
-  std::vector<std::uint8_t> all_ok(static_cast<std::size_t>(w) + 8, 0);
   const Eigen::Index r = options.smoothing_radius;
   const Scalar ming = options.min_gradient;
-  // r = 0: the window is the pixel itself, G = g(p) when g(p) · g(p) > 0, else G = 0 (then
-  // |G| = |g(p)| = 0 too), so row v − 1 is finished right after row v's gradients (its gradients
-  // are final and still in cache; the validity scratch of row v − 1 is no longer needed).
-  auto finish_r0 = [&](Eigen::Index row) {
-    const Scalar* gu_row = gu_data + row * w;
-    const Scalar* gv_row = gv_data + row * w;
-    finish_row(depth.data() + row * ds, gu_row, gv_row, gu_row, gv_row, 0, w, ming,
-               out.normal_u.data() + row * w, out.normal_v.data() + row * w, ok_data + row * w);
-  };
+  // r = 0: G = g(p) when g(p) · g(p) > 0, else G = 0 (then |G| = |g(p)| = 0 too).
+  const bool finish = r == 0;
+  // The columns of rows v − 1, v, v + 1 that may hold a missing depth (slot = row mod 3), each
+  // found just before the row is first read by the gradients (it is then in cache).
+  Eigen::Index span[3][2];
+  invalid_span(depth.data(), w, span[0][0], span[0][1]);
   for (Eigen::Index v = 0; v < h; ++v) {
-    if (r == 0 && v >= 2) finish_r0(v - 2);
-    if (v == 0 || v + 1 == h || w < 3) {
-      for (Eigen::Index u = 0; u < w; ++u) general(u, v);
-      continue;
-    }
-    const Scalar* r0 = depth.data() + (v - 1) * ds;
-    const Scalar* r1 = r0 + ds;
-    const Scalar* r2 = r1 + ds;
+    const Scalar* drow = depth.data() + v * ds;
     Scalar* gur = gu_data + v * w;
     Scalar* gvr = gv_data + v * w;
-#if defined(GRASPKIT_NORMALS_AVX2_DISPATCH)
-    if constexpr (std::is_same_v<Scalar, float>) {
-      if (cpu_has_avx2()) {
-        sobel_row_avx2(r0, r1, r2, w, gur, gvr);
-      } else {
-        sobel_row(r0, r1, r2, w, gur, gvr);
+    Scalar* nur = out.normal_u.data() + v * w;
+    Scalar* nvr = out.normal_v.data() + v * w;
+    std::uint8_t* valr = out.valid.data() + v * w;
+    const bool top = v > 0, bottom = v + 1 < h;
+    auto scalar = [&](Eigen::Index u) {
+      if (!depth_gradient_fast(depth, u, v, gur[u], gvr[u])) gur[u] = gvr[u] = 0;
+      if (finish) {
+        finish_pixel(drow[u], gur[u], gvr[u], gur[u], gvr[u], ming, nur[u], nvr[u], valr[u]);
       }
+    };
+    Eigen::Index bad_begin = w, bad_end = 0;  // the union of the spans of rows v − 1 .. v + 1
+    if (bottom) invalid_span(drow + ds, w, span[(v + 1) % 3][0], span[(v + 1) % 3][1]);
+    for (Eigen::Index q = std::max<Eigen::Index>(0, v - 1); q <= std::min(h - 1, v + 1); ++q) {
+      bad_begin = std::min(bad_begin, span[q % 3][0]);
+      bad_end = std::max(bad_end, span[q % 3][1]);
+    }
+    if (w >= 3 && sobel_row(top ? drow - ds : drow, drow, bottom ? drow + ds : drow, top, bottom, w,
+                            bad_begin, bad_end, finish, ming, gur, gvr, nur, nvr, valr)) {
+      scalar(0);
+      scalar(w - 1);
     } else {
-      sobel_row(r0, r1, r2, w, gur, gvr);
-    }
-#else
-    sobel_row(r0, r1, r2, w, gur, gvr);
-#endif
-    general(0, v);
-    general(w - 1, v);
-    const std::size_t vi = static_cast<std::size_t>(v);
-    if (row_all[vi - 1] & row_all[vi] & row_all[vi + 1]) continue;  // no missing neighbour
-    const std::uint8_t* k0 = ok_data + (v - 1) * w;
-    const std::uint8_t* k1 = k0 + w;
-    const std::uint8_t* k2 = k1 + w;
-    std::uint8_t* all = all_ok.data();
-    for (Eigen::Index u = 1; u + 1 < w; ++u) {
-      all[u] = static_cast<std::uint8_t>(k0[u - 1] & k0[u] & k0[u + 1] & k1[u - 1] & k1[u] &
-                                         k1[u + 1] & k2[u - 1] & k2[u] & k2[u + 1]);
-    }
-    for (Eigen::Index u = 1; u + 1 < w;) {
-      if (u + 8 < w) {
-        std::uint64_t word = 0;
-        std::memcpy(&word, all + u, 8);
-        if (word == 0x0101010101010101ull) {
-          u += 8;
-          continue;
-        }
-      }
-      if (!all[u]) general(u, v);
-      ++u;
+      for (Eigen::Index u = 0; u < w; ++u) scalar(u);
     }
   }
-  if (r == 0) {
-    for (Eigen::Index v = std::max<Eigen::Index>(0, h - 2); v < h; ++v) finish_r0(v);
-    return;
-  }
+  if (finish) return;
   if (options.window == NormalWindow::kBox) {
     // Separable box sums: column sums over the clamped rows v − r .. v + r (increasing rows),
     // then the clamped columns u − r .. u + r in increasing order: box_window_normal()'s order.
@@ -983,7 +1192,8 @@ void gradient_normals_into(const DepthRef<Scalar>& depth, const NormalOptions<Sc
       for (Eigen::Index u = 0; u < ib; ++u) clamped(u);
       for (Eigen::Index u = ie; u < w; ++u) clamped(u);
       finish_row(depth.data() + v * ds, gu_data + v * w, gv_data + v * w, bup, bvp, 0, w, ming,
-                 out.normal_u.data() + v * w, out.normal_v.data() + v * w, ok_data + v * w);
+                 out.normal_u.data() + v * w, out.normal_v.data() + v * w,
+                 out.valid.data() + v * w);
     }
     return;
   }
@@ -995,7 +1205,7 @@ void gradient_normals_into(const DepthRef<Scalar>& depth, const NormalOptions<Sc
     const Scalar* drow = depth.data() + v * ds;
     Scalar* nur = out.normal_u.data() + v * w;
     Scalar* nvr = out.normal_v.data() + v * w;
-    std::uint8_t* valr = ok_data + v * w;
+    std::uint8_t* valr = out.valid.data() + v * w;
     Eigen::Index ub = 0, ue = 0;  // vector columns [ub, ue)
     if (kVector && v >= r && v + r < h && w - 2 * r >= kStrip) {
       ub = r;
