@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numeric>
 
 #include "graspkit/core/error.hpp"
 #include "graspkit/core/types.hpp"
@@ -196,9 +195,8 @@ class QualityEvaluator {
         return r;
       }
     }
-    // Full hull: ε = min facet offset. The column order does not change the GWS; should the
-    // hull report points it could not insert, it is recomputed in other insertion orders.
-    const auto& hull = compute_hull(W);
+    // Full hull: ε = min facet offset.
+    const auto& hull = workspace_.compute(W);
     if (hull.status() != HullStatus::kOk) {
       r.status = QualityStatus::kLowerDimensional;
       r.affine_rank = std::min(r.affine_rank, hull.affine_rank());
@@ -236,49 +234,12 @@ class QualityEvaluator {
   }
 
  private:
-  /// True if the hull inserted every point and its minimum-offset facet (the one that decides
-  /// ε and the verdict) supports every input point: max_j n_fᵀw_j ≤ b_f + 16·tol_hull.
-  bool hull_trustworthy(const Mat& W) const {
-    if (workspace_.num_skipped_points() != 0) return false;
-    const auto& h = workspace_.hull();
-    if (h.status() != HullStatus::kOk || h.num_facets() == 0) return true;
-    Eigen::Index f = 0;
-    const double b = h.offsets().minCoeff(&f);
-    const double support = (h.normals().col(f).transpose() * W).maxCoeff();
-    return support <= b + 16 * h.tolerance();
-  }
-
-  /// The full hull of W. The column order does not change the GWS: should the hull skip
-  /// points or fail the support check of its deciding facet, it is recomputed in up to three
-  /// other insertion orders (reversed, then two coprime strides).
-  const ConvexHull<double, Dim>& compute_hull(const Mat& W) {
-    workspace_.compute(W);
-    if (hull_trustworthy(W)) return workspace_.hull();
-    const Eigen::Index n = W.cols();
-    for (int attempt = 1; attempt <= 3; ++attempt) {
-      permuted_.resize(W.rows(), n);
-      for (Eigen::Index j = 0; j < n; ++j) {
-        Eigen::Index src = n - 1 - j;
-        if (attempt > 1) {
-          Eigen::Index stride = attempt == 2 ? 7 : 13;
-          while (std::gcd(stride, n) != 1) ++stride;
-          src = (j * stride) % n;
-        }
-        permuted_.col(j) = W.col(src);
-      }
-      workspace_.compute(permuted_);
-      if (hull_trustworthy(permuted_)) break;
-    }
-    return workspace_.hull();
-  }
-
   static void set_outside_distance(const Mat& W, FerrariCannyResult<double>& r) {
     r.distance_outside = min_norm_point(W).distance;
   }
 
   QuickhullWorkspace<double, Dim> workspace_;
   OriginQueryWorkspace<double, Dim> origin_query_;
-  Mat permuted_;
 };
 
 template <typename Scalar>

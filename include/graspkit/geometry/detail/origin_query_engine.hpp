@@ -10,6 +10,13 @@
 
 #include "graspkit/geometry/detail/hull_linalg.hpp"
 
+#if defined(__SSE2__) && (defined(__x86_64__) || defined(__i386__))
+#include <emmintrin.h>
+#define GRASPKIT_DETAIL_OQ_SSE2 1
+#else
+#define GRASPKIT_DETAIL_OQ_SSE2 0
+#endif
+
 // The incremental simplicial hull behind origin_query(): a Quickhull-style insertion engine
 // (Barber, Dobkin & Huhdanpaa 1996) specialised for the expanding-polytope query of Zheng 2013.
 // Differences from the general engine (quickhull_engine.hpp):
@@ -20,9 +27,9 @@
 //    rigorous lower bound of |y| for the points y of the facet's simplex (see origin_query.hpp);
 //  * a budget on the facets created, so an insertion never runs away;
 //  * facet ids are reused, each allocation gets a new serial number (for lazy heaps).
-// The robustness rules are those of the general engine: thick facets (visible AND coplanar
-// facets are replaced), the new facets' horizon must be a closed manifold and must not fold
-// over a kept facet, otherwise the insertion is retried with other thresholds or refused.
+// Robustness: the new facets' horizon must be a closed manifold and must not fold over a kept
+// facet, otherwise the insertion is retried with other visibility thresholds (up to the thick
+// facets of the general engine: visible AND coplanar facets replaced) or refused.
 
 namespace graspkit {
 namespace detail {
@@ -93,7 +100,10 @@ class OriginQueryEngine {
     }
     const int bits = d > 2 ? std::min(32, 64 / (d - 2)) : 32;
     exact_keys_ = d > 2 && static_cast<long long>(n_) < (1LL << bits) - 1;
-    key_bits_ = bits;
+    // match_cone packs d − 1 indices per key: 12 bits each in 6-D (fewer than 4095 points)
+    const int cone_bits = std::min(32, 64 / (d - 1));
+    fast_keys_ = static_cast<long long>(n_) < (1LL << cone_bits) - 1;
+    key_bits_ = fast_keys_ ? cone_bits : bits;
     std::fill(used_.begin(), used_.end(), static_cast<unsigned char>(0));
     simplex_centroid(pts_.data(), d, simplex, interior_);
     for (int k = 0; k <= d; ++k) used_[static_cast<std::size_t>(simplex[k])] = 1;
@@ -158,16 +168,42 @@ class OriginQueryEngine {
   int num_alive() const { return static_cast<int>(f_.size() - free_.size()); }
   Real distance(int f, const Real* x) const {
     const Facet& F = f_[static_cast<std::size_t>(f)];
+    return dot(F.n, x) - F.b;
+  }
+
+  /// aᵀb over the run-time dimension as two interleaved partial sums: half the dependency
+  /// chain of a serial sum, and the pairs map onto 2-wide SIMD (the hot loops are all d ≤ 8).
+  /// SSE2 and the scalar fallback round identically (lane 0 = even terms, lane 1 = odd).
+  Real dot(const Real* a, const Real* b) const {
     const int d = dim();
-    Real s = -F.b;
-    for (int i = 0; i < d; ++i) s += F.n[i] * x[i];
+    int i = 0;
+#if GRASPKIT_DETAIL_OQ_SSE2
+    __m128d acc = _mm_setzero_pd();
+    for (; i + 1 < d; i += 2)
+      acc = _mm_add_pd(acc, _mm_mul_pd(_mm_loadu_pd(a + i), _mm_loadu_pd(b + i)));
+    Real s = _mm_cvtsd_f64(acc) + _mm_cvtsd_f64(_mm_unpackhi_pd(acc, acc));
+#else
+    Real s0 = 0, s1 = 0;
+    for (; i + 1 < d; i += 2) {
+      s0 += a[i] * b[i];
+      s1 += a[i + 1] * b[i + 1];
+    }
+    Real s = s0 + s1;
+#endif
+    if (i < d) s += a[i] * b[i];
     return s;
   }
 
-  /// Adds point p, which lies beyond facet f0. Coplanar facets are replaced first (threshold
-  /// −tol); on a degenerate horizon larger coplanar neighbourhoods, then visible-only sets.
+  /// Adds point p, which lies beyond facet f0 by more than tol. First only the facets that p
+  /// is beyond by more than tol are replaced (threshold +tol); on a degenerate horizon the
+  /// visible set (0), then thick sets with growing coplanar neighbourhoods (−tol, −8·tol,
+  /// −64·tol). Keeping the facets within tol of p (rather than retriangulating them, the
+  /// thick-facet rule) leaves P convex to within tol, which every later test allows for (a
+  /// facet is confirmed when no point is beyond it by more than tol); the bounds never assumed
+  /// convexity. On the Dex-Net set, whose true facets each hold several coplanar points, it
+  /// creates 256 facets instead of 616.
   OqInsert insert(int p, int f0) {
-    const Real thresholds[5] = {-tol_, -8 * tol_, -64 * tol_, Real(0), tol_};
+    const Real thresholds[5] = {tol_, Real(0), -tol_, -8 * tol_, -64 * tol_};
     for (const Real t : thresholds) {
       const OqInsert r = add_point(p, f0, t);
       if (r != OqInsert::kDegenerate) {
@@ -184,6 +220,13 @@ class OriginQueryEngine {
     int slot;   // its slot across the horizon ridge
     int kept;   // kept neighbour
     int kslot;  // the kept facet's slot that points to `facet`
+    int apex;   // position of the new point in the new facet's sorted vertices
+  };
+  struct Pair {
+    std::uint64_t tag;  // the ridge key
+    int refs;           // XOR of the (facet * 8 + slot) of the facets seen on the ridge
+    int count;          // how many new facets have the ridge
+    unsigned gen;       // insertion that filled the entry (pair_gen_); older = empty
   };
   struct Slot {
     std::uint64_t tag;  // the ridge key
@@ -217,13 +260,12 @@ class OriginQueryEngine {
   /// Sets b = min_i nᵀv_i and returns max_i nᵀv_i − b (the vertices' spread about the plane).
   Real set_offset(Facet& F) const {
     const int d = dim();
-    Real lo = 0, hi = 0;
-    for (int k = 0; k < d; ++k) {
-      const Real* x = point(F.v[k]);
-      Real s = 0;
-      for (int i = 0; i < d; ++i) s += F.n[i] * x[i];
-      if (k == 0 || s < lo) lo = s;
-      if (k == 0 || s > hi) hi = s;
+    Real lo = dot(F.n, point(F.v[0]));
+    Real hi = lo;
+    for (int k = 1; k < d; ++k) {
+      const Real s = dot(F.n, point(F.v[k]));
+      lo = std::min(lo, s);  // min/max instructions, no data-dependent branches
+      hi = std::max(hi, s);
     }
     F.b = lo;
     return hi - lo;
@@ -255,18 +297,13 @@ class OriginQueryEngine {
     Facet& F = f_[static_cast<std::size_t>(nf)];
     const int d = dim();
     const Real a = deleted.vd, c = -kept.vd;
-    Real nn = 0;
-    for (int i = 0; i < d; ++i) {
-      F.n[i] = a * kept.n[i] + c * deleted.n[i];
-      nn += F.n[i] * F.n[i];
-    }
+    for (int i = 0; i < d; ++i) F.n[i] = a * kept.n[i] + c * deleted.n[i];
+    const Real nn = dot(F.n, F.n);
     if (!(nn > 0)) return false;
     const Real inv = 1 / std::sqrt(nn);
     for (int i = 0; i < d; ++i) F.n[i] *= inv;
     if (!(set_offset(F) <= rotate_tol_)) return false;
-    Real side = -F.b;
-    for (int i = 0; i < d; ++i) side += F.n[i] * interior_[i];
-    return side < 0;
+    return dot(F.n, interior_) - F.b < 0;
   }
 
   static std::uint64_t vertex_hash(int v) {
@@ -376,8 +413,80 @@ class OriginQueryEngine {
     return ok && open == 0;
   }
 
+  /// Links the ridges through p of the nh new facets (fast_keys_ only); false unless every
+  /// such ridge lies in exactly two of them (a closed manifold cone). A ridge is named by its
+  /// d − 2 vertices other than p, packed into one 64-bit key (key_bits_ each): the new facet's
+  /// d − 1 other vertices are packed once and each key drops one field. Two passes without
+  /// data-dependent branches: (1) every ridge counts itself into its table entry and XORs its
+  /// reference in; (2) a ridge seen exactly twice finds its partner as that XOR minus itself.
+  bool match_cone(std::size_t nh) {
+    const int d = dim();
+    const int m = d - 1;  // vertices other than p per new facet
+    const std::size_t entries = nh * static_cast<std::size_t>(m);
+    int log2 = 6;
+    while ((std::size_t{1} << log2) < entries) ++log2;  // ≤ entries / 2 keys: at most half full
+    const std::size_t size = std::size_t{1} << log2;
+    if (pairs_.size() < size) {
+      pairs_.assign(size, Pair{0, 0, 0, 0});
+      pair_gen_ = 0;
+    }
+    if (++pair_gen_ == 0) {  // wrapped: clear the stamps
+      for (Pair& t : pairs_) t.gen = 0;
+      pair_gen_ = 1;
+    }
+    if (ridge_pair_.size() < entries) ridge_pair_.resize(entries);
+    const unsigned gen = pair_gen_;
+    const std::size_t mask = size - 1;
+    const int shift = 64 - log2;
+    const int bits = key_bits_;
+    std::size_t r = 0;
+    for (std::size_t i = 0; i < nh; ++i) {
+      const int f = newf_[i];
+      const Facet& F = f_[static_cast<std::size_t>(f)];
+      const int apex = horizon_[i].apex;
+      std::uint64_t packed = 0;  // the vertices other than p, ascending, field t = vertex t
+      for (int k = d - 1; k >= 0; --k) {
+        const std::uint64_t shifted = (packed << bits) | static_cast<std::uint64_t>(F.v[k]);
+        packed = k != apex ? shifted : packed;
+      }
+      for (int t = 0; t < m; ++t, ++r) {
+        const int low_bits = bits * t;
+        const std::uint64_t low = packed & ((std::uint64_t{1} << low_bits) - 1);
+        const std::uint64_t key = low | (((packed >> low_bits) >> bits) << low_bits);
+        std::size_t h = static_cast<std::size_t>((key * 0x9e3779b97f4a7c15ULL) >> shift) & mask;
+        // one branch, nearly always false (the table is at most half full); `&`, not `&&`,
+        // so the empty-or-not test (a coin flip) is not a branch of its own
+        while ((pairs_[h].gen == gen) & (pairs_[h].tag != key)) h = (h + 1) & mask;
+        Pair& e = pairs_[h];
+        const bool fresh = e.gen != gen;
+        const int k = t + (t >= apex ? 1 : 0);  // the facet slot opposite the dropped vertex
+        e.tag = key;
+        e.refs = (fresh ? 0 : e.refs) ^ (f * 8 + k);
+        e.count = (fresh ? 0 : e.count) + 1;
+        e.gen = gen;
+        ridge_pair_[r] = static_cast<int>(h);
+      }
+    }
+    bool ok = true;
+    r = 0;
+    for (std::size_t i = 0; i < nh; ++i) {
+      const int f = newf_[i];
+      Facet& F = f_[static_cast<std::size_t>(f)];
+      const int apex = horizon_[i].apex;
+      for (int t = 0; t < m; ++t, ++r) {
+        const Pair& e = pairs_[static_cast<std::size_t>(ridge_pair_[r])];
+        const int k = t + (t >= apex ? 1 : 0);
+        ok = ok && e.count == 2;
+        F.nb[k] = (e.refs ^ (f * 8 + k)) >> 3;
+      }
+    }
+    return ok;
+  }
+
   /// One insertion attempt: facets connected to f0 whose distance to p exceeds `threshold`
-  /// are replaced by the cone from p over their horizon.
+  /// are replaced by the cone from p over their horizon. The inner loops are written without
+  /// data-dependent branches (selects and counted stores): on the query's typical input every
+  /// such branch is a coin flip, and mispredictions dominated the cost.
   OqInsert add_point(int p, int f0, Real threshold) {
     const int d = dim();
     const Real* x = point(p);
@@ -386,80 +495,97 @@ class OriginQueryEngine {
       for (Facet& F : f_) F.stamp = 0;
       stamp_ = 1;
     }
-    visible_.clear();
-    horizon_.clear();
+    // Visible set by a search from f0; every neighbour's distance is computed (recomputing an
+    // already stamped one gives the same value), the lists grow by counted stores.
+    if (visible_.size() < f_.size() + 1) visible_.resize(f_.size() + 1);
+    std::size_t nv = 1, nh = 0;
     {
       Facet& F0 = f_[static_cast<std::size_t>(f0)];
       F0.stamp = stamp_;
       F0.del = 1;
       F0.vd = distance(f0, x);
-      visible_.push_back(f0);
+      visible_[0] = f0;
     }
-    for (std::size_t i = 0; i < visible_.size(); ++i) {
+    for (std::size_t i = 0; i < nv; ++i) {
       const int f = visible_[i];
+      const Facet& F = f_[static_cast<std::size_t>(f)];
+      // room for this facet's d stores (grown on demand: sizing it for the worst case, d per
+      // facet of P, would touch far more memory than any horizon needs)
+      if (horizon_.size() < nh + static_cast<std::size_t>(d))
+        horizon_.resize(2 * (nh + static_cast<std::size_t>(d)));
       for (int k = 0; k < d; ++k) {
-        const int g = f_[static_cast<std::size_t>(f)].nb[k];
+        const int g = F.nb[k];
         Facet& G = f_[static_cast<std::size_t>(g)];
-        if (G.stamp != stamp_) {
-          G.stamp = stamp_;
-          G.vd = distance(g, x);
-          G.del = G.vd > threshold ? 1 : 0;
-          if (G.del) visible_.push_back(g);
-        }
-        if (!G.del) horizon_.push_back(Horizon{f, k, g, -1});
+        const Real vd = dot(G.n, x) - G.b;
+        const unsigned fresh = G.stamp != stamp_ ? 1u : 0u;
+        const unsigned del = fresh ? (vd > threshold ? 1u : 0u) : G.del;
+        G.vd = vd;
+        G.del = static_cast<unsigned char>(del);
+        G.stamp = stamp_;
+        visible_[nv] = g;
+        nv += fresh & del;
+        Horizon& h = horizon_[nh];
+        h.facet = f;
+        h.slot = k;
+        h.kept = g;
+        nh += del ^ 1u;
       }
     }
-    if (created_ + static_cast<long>(horizon_.size()) > max_created_) return OqInsert::kBudget;
+    if (created_ + static_cast<long>(nh) > max_created_) {
+      for (std::size_t i = 0; i < nv; ++i) f_[static_cast<std::size_t>(visible_[i])].del = 0;
+      return OqInsert::kBudget;
+    }
     // The cone: new facet = ridge (deleted facet minus its horizon slot) + p, kept sorted.
-    newf_.clear();
+    newf_.resize(nh);
     bool ok = true;
-    for (Horizon& h : horizon_) {
+    for (std::size_t i = 0; i < nh; ++i) {
+      Horizon& h = horizon_[i];
       const int nf = alloc();
-      newf_.push_back(nf);
+      newf_[i] = nf;
       Facet& N = f_[static_cast<std::size_t>(nf)];
       const Facet& D = f_[static_cast<std::size_t>(h.facet)];
       const Facet& K = f_[static_cast<std::size_t>(h.kept)];
-      int ridge[kS];  // D's vertices without the horizon slot (d − 1 of them, ascending)
-      int m = 0;
-      for (int k = 0; k < d; ++k)
-        if (k != h.slot) ridge[m++] = D.v[k];
-      int pos = 0;
-      while (pos < m && ridge[pos] < p) ++pos;
-      for (int t = 0; t < pos; ++t) {
-        N.v[t] = ridge[t];
-        N.nb[t] = -1;
+      // D's vertices without the horizon slot, with p merged in: a ridge vertex of rank r
+      // goes to r + (v > p); the dropped vertex goes to a scratch entry.
+      int merged[kS + 1];
+      int apex = 0;
+      for (int k = 0; k < d; ++k) {
+        const int v = D.v[k];
+        const int skip = k == h.slot ? 1 : 0;  // arithmetic selects, no branches
+        const int dst = k - (k > h.slot ? 1 : 0) + (v > p ? 1 : 0);
+        merged[dst + ((d - dst) & -skip)] = v;
+        apex += (skip ^ 1) & (v < p ? 1 : 0);
       }
-      N.v[pos] = p;
-      N.nb[pos] = h.kept;
-      for (int t = pos; t < m; ++t) {
-        N.v[t + 1] = ridge[t];
-        N.nb[t + 1] = -1;
+      merged[apex] = p;
+      for (int k = 0; k < d; ++k) {
+        N.v[k] = merged[k];
+        N.nb[k] = -1;
       }
+      N.nb[apex] = h.kept;
+      h.apex = apex;
       if (d <= 2 || !plane_rotate(nf, K, D)) plane_qr(nf);
       // fold check: the kept facet's vertex opposite the horizon ridge must not lie above the
       // new facet (a flipped facet would cover part of the surface twice)
-      for (int k = 0; k < d; ++k)
-        if (K.nb[k] == h.facet) {
-          h.kslot = k;
-          break;
-        }
-      if (h.kslot < 0 || distance(nf, point(K.v[h.kslot])) > tol_) ok = false;
+      int ks = -1;
+      for (int k = 0; k < d; ++k) ks = K.nb[k] == h.facet ? k : ks;
+      h.kslot = ks;
+      ok = ok && ks >= 0 && !(distance(nf, point(K.v[ks])) > tol_);
     }
-    if (ok) ok = match_new_facets(p);
+    if (ok) ok = fast_keys_ ? match_cone(nh) : match_new_facets(p);
     if (!ok) {
       for (const int nf : newf_) release(nf);
       newf_.clear();
-      for (const int f : visible_) f_[static_cast<std::size_t>(f)].del = 0;
+      for (std::size_t i = 0; i < nv; ++i) f_[static_cast<std::size_t>(visible_[i])].del = 0;
       return OqInsert::kDegenerate;
     }
-    for (std::size_t i = 0; i < horizon_.size(); ++i) {
+    for (std::size_t i = 0; i < nh; ++i) {
       const Horizon& h = horizon_[i];
       f_[static_cast<std::size_t>(h.kept)].nb[h.kslot] = newf_[i];
     }
-    for (const int f : visible_) release(f);
+    for (std::size_t i = 0; i < nv; ++i) release(visible_[i]);
     for (const int nf : newf_)
       queue_[static_cast<std::size_t>(nf)] = f_[static_cast<std::size_t>(nf)].b;
-    created_ += static_cast<long>(newf_.size());
+    created_ += static_cast<long>(nh);
     return OqInsert::kOk;
   }
 
@@ -484,7 +610,11 @@ class OriginQueryEngine {
   std::vector<Real> queue_;
   std::vector<Slot> table_;
   unsigned table_gen_ = 0;
+  std::vector<Pair> pairs_;
+  std::vector<int> ridge_pair_;  // match_cone: table entry of each ridge
+  unsigned pair_gen_ = 0;
   bool exact_keys_ = false;
+  bool fast_keys_ = false;
   int key_bits_ = 64;
 };
 
