@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <random>
 #include <string>
 
 #include "support/quickhull_diff.hpp"
@@ -69,6 +70,15 @@ TEST(QuickhullFloatRounded, RandomGraspsContainEveryPoint) {
 
 TEST(QuickhullFloatRounded, SecondStreamContainsEveryPoint) {
   float_rounded_grasps(kRandomGraspSeed + 1, 40, 2);
+}
+
+// Was one of the two remaining B7 containment failures (outside by 0.33 before the
+// convexity-checked insertions with inherited coplanar planes, docs/quickhull.md step 3).
+TEST(QuickhullFloatRounded, Seed8132Grasp5ContainsEveryPoint) {
+  std::mt19937 rng{8132};
+  for (int i = 0; i < 5; ++i) (void)random_grasp(rng);
+  const TestGrasp g = random_grasp(rng);
+  expect_contains_float_rounded(g.wrenches, g.description + " #5 of seed 8132 (float-rounded)");
 }
 
 TEST(QuickhullFloatRounded, DexNetSetMatchesQhull) {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
 #include <random>
 #include <string>
 
@@ -22,8 +23,62 @@ constexpr unsigned kSeed = kRandomGraspSeed;
 // Grasps #0..#19 here, #20..#39 in quickhull_qhull_grasp2_test.cpp (same seeded stream).
 TEST(QuickhullVsQhullGrasp, RandomGraspsDouble) { random_grasps_vs_qhull(kSeed, 0, 20); }
 
-// Known failure, bug B5 in docs/known_hull_bugs.md (float input: points outside the hull by up
-// to 0.1, e.g. #14 "box k=4 m=13 mu=0.813876 soft"; ε and verdicts agree): re-enable when fixed.
+/// quickhull<float, 6> of the float-rounded wrenches contains every input point (within 2 tol,
+/// in double), skips none, and its ε (min offset) and force-closure verdict match Qhull's on the
+/// same float values (double). Was bug B5 (points outside by up to 0.1 on 5 of 25 sets before
+/// the convexity-checked insertions and inherited coplanar planes, docs/quickhull.md step 3).
+void expect_float_hull_contains(const Eigen::MatrixXd& w, const std::string& what) {
+  const Eigen::Matrix<float, 6, Eigen::Dynamic> wf = w.cast<float>();
+  const Eigen::MatrixXd wd = wf.cast<double>();
+  QuickhullWorkspace<float, 6> ws;
+  const auto& hull = ws.compute(wf);
+  const QhullHull q = qhull_hull(wd);
+  if (!q.ok()) {
+    EXPECT_EQ(hull.status(), HullStatus::kLowerDimensional) << what << ": " << q.message;
+    return;
+  }
+  if (hull.status() == HullStatus::kLowerDimensional) {
+    // affine rank < 6 within the float tolerance (#9): then no force closure within it either
+    EXPECT_LE(q.origin_margin(), hull.tolerance()) << what;
+    return;
+  }
+  ASSERT_EQ(hull.status(), HullStatus::kOk) << what;
+  EXPECT_EQ(ws.num_skipped_points(), 0) << what;
+  const double tol = hull.tolerance();
+  const Eigen::MatrixXd n = hull.normals().cast<double>();
+  const Eigen::VectorXd b = hull.offsets().cast<double>();
+  const double worst = ((n.transpose() * wd).colwise() - b).maxCoeff();
+  EXPECT_LE(worst, 2 * tol) << what << ": a point lies outside the hull";
+  EXPECT_NEAR(hull.min_offset(), q.origin_margin(), 1e-6) << what;
+  EXPECT_EQ(hull.min_offset() > tol, q.origin_margin() > tol) << what;
+}
+
+// Known remaining failure of B5 (docs/known_hull_bugs.md): grasp #11 of this stream ("sphere
+// k=8 m=15 mu=0.661484 hard") leaves point 39 outside by 1.8e-3 (~100 tol); see the disabled
+// reproducer below.
+constexpr int kFloatContainmentKnownFailure = 11;
+
+TEST(QuickhullVsQhullGrasp, RandomGraspsFloatContainEveryPoint) {
+  std::mt19937 rng{kSeed + 1};
+  for (int i = 0; i < 25; ++i) {
+    const TestGrasp g = random_grasp(rng);
+    if (i == kFloatContainmentKnownFailure || !run_case(i)) continue;
+    expect_float_hull_contains(g.wrenches, g.description + " #" + std::to_string(i) + " (float)");
+  }
+}
+
+// Known failure, bug B5 (remaining): the containment of grasp #11; re-enable when fixed.
+TEST(QuickhullVsQhullGrasp, DISABLED_RandomGraspFloatContainment11) {
+  std::mt19937 rng{kSeed + 1};
+  for (int i = 0; i < kFloatContainmentKnownFailure; ++i) (void)random_grasp(rng);
+  const TestGrasp g = random_grasp(rng);
+  expect_float_hull_contains(g.wrenches, g.description + " #11 (float)");
+}
+
+// Known failure, bug B5 (structure, open): float hulls vs Qhull facet by facet. Beyond #11's
+// containment, 7 of 25 sets still fail the checker: merged-facet vertices off their plane by up
+// to 7 tol (#1, #14, #20), adjacent facets coplanar within tol/2 (#8, #23), a ridge in two
+// neighbours (#19), and #9's status. Re-enable when fixed.
 TEST(QuickhullVsQhullGrasp, DISABLED_RandomGraspsFloat) {
   std::mt19937 rng{kSeed + 1};
   for (int i = 0; i < 25; ++i) {

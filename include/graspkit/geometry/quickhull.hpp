@@ -482,7 +482,8 @@ class QuickhullWorkspace {
           if (!(rmin > 2 * tol)) gflat_[static_cast<std::size_t>(g)] = 1;
           // a sliver subset: the double normal is off by ~eps·emax/rmin; refine it in
           // double-double arithmetic
-          if (!(rmin > 1e-3 * emax)) detail::accurate_null_vector(engine_.point(0), d, sub, nd);
+          if (!(rmin > 1e-3 * emax))
+            detail::accurate_null_vector(engine_.points_data(), d, sub, nd);
           for (int i = 0; i < d; ++i) nrm[i] = nd[i];
         }
         LD lo = 0, hi = 0;
@@ -758,7 +759,7 @@ class QuickhullWorkspace {
       for (int i = 0; i < d; ++i) a[(j - 1) * d + i] = xj[i] - x0[i];
     }
     detail::householder_null_vector(a, d, n);
-    detail::accurate_null_vector(engine_.point(0), d, sub, n);
+    detail::accurate_null_vector(engine_.points_data(), d, sub, n);
     for (int i = 0; i < d; ++i) nrm[i] = n[i];
   }
 

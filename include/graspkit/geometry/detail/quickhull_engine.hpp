@@ -40,6 +40,8 @@ class QuickhullEngine {
   int dim() const { return Dim == Eigen::Dynamic ? d_ : Dim; }
   int num_points() const { return n_; }
   const Real* point(int i) const { return pts_.data() + static_cast<std::ptrdiff_t>(i) * dim(); }
+  /// The packed d x n point coordinates (column-major), as taken by accurate_null_vector().
+  const Real* points_data() const { return pts_.data(); }
   Real tolerance() const { return tol_; }
   const Real* interior() const { return interior_; }
 
@@ -185,11 +187,31 @@ class QuickhullEngine {
   int* mnbrs(int f) { return fnb_.data() + static_cast<std::ptrdiff_t>(f) * dim(); }
   Real* mnormal(int f) { return fn_.data() + static_cast<std::ptrdiff_t>(f) * dim(); }
 
-  /// Coplanar facets are replaced first (threshold -tol); if that horizon is not a manifold,
-  /// larger coplanar neighbourhoods (-8 tol, -64 tol), then visible-only sets (0, +tol).
+  /// Deletion-set rules of one insertion attempt (docs/quickhull.md, step 3).
+  enum class Spread {
+    kFlood,    // every facet connected to the seed with distance > threshold
+    kAdjacent  // facets p is above, plus their neighbours with distance > threshold
+  };
+
+  /// Strict attempts first: committed only if the new cone is convex within tol wherever the
+  /// deletion set is ambiguous (cone_convex, no lost vertex): coplanar facets replaced
+  /// (threshold -tol), then only those next to a visible facet, then visible-only (0), larger
+  /// coplanar neighbourhoods (-8 tol, -64 tol) and +tol. If none is convex, the same thresholds
+  /// without that check (the rule of earlier sessions; lost vertices are re-queued).
   bool try_insert(int p, int f0) {
-    return add_point(p, f0, -tol_) || add_point(p, f0, -8 * tol_) || add_point(p, f0, -64 * tol_) ||
-           add_point(p, f0, Real(0)) || add_point(p, f0, tol_);
+    const Real t = tol_;
+    if (add_point(p, f0, -t, Spread::kFlood, true) ||
+        add_point(p, f0, -t, Spread::kAdjacent, true) ||
+        add_point(p, f0, Real(0), Spread::kFlood, true) ||
+        add_point(p, f0, -8 * t, Spread::kFlood, true) ||
+        add_point(p, f0, -64 * t, Spread::kFlood, true) ||
+        add_point(p, f0, t, Spread::kFlood, true))
+      return true;
+    return add_point(p, f0, -t, Spread::kFlood, false) ||
+           add_point(p, f0, -8 * t, Spread::kFlood, false) ||
+           add_point(p, f0, -64 * t, Spread::kFlood, false) ||
+           add_point(p, f0, Real(0), Spread::kFlood, false) ||
+           add_point(p, f0, t, Spread::kFlood, false);
   }
 
   void set_rotate_tol() {
@@ -346,7 +368,7 @@ class QuickhullEngine {
         for (int i = 0; i < d; ++i) n[i] /= nn;
     }
     if (sliver) accurate_null_vector(pts_.data(), d, v, n);
-    fsig_[f] = sig;  // read by rotate_plane (d >= 4 only)
+    if (d >= 4) fsig_[f] = sig;  // read by rotate_plane (d >= 4 only)
     Real b = 0;
     for (int k = 0; k < d; ++k) {
       const Real* xk = point(v[k]);
@@ -404,6 +426,19 @@ class QuickhullEngine {
     if (!(side < 0)) return false;
     fb_[nf] = off;
     return true;
+  }
+
+  /// A new facet on the horizon ridge between deleted D and kept K takes the plane of src = K
+  /// (p within tol of K: it extends K) or D (p within tol of D: it re-fans D's patch): all its
+  /// vertices lie within tol of that plane, while the plane through them can be tilted
+  /// arbitrarily when p is near the ridge's flat (a sliver). docs/quickhull.md step 3.
+  void inherit_plane(int nf, int src) {
+    const int d = dim();
+    const Real* ns = fnormal(src);
+    Real* n = mnormal(nf);
+    for (int i = 0; i < d; ++i) n[i] = ns[i];
+    fb_[nf] = fb_[src];
+    fsig_[nf] = 0;  // not through its ridges exactly: children take the QR path
   }
 
   static std::uint64_t mix(std::uint64_t h, std::uint64_t x) {
@@ -489,7 +524,7 @@ class QuickhullEngine {
 
   /// Tries to add point p (outside facet f0); facets connected to f0 with distance > threshold
   /// are replaced. Returns false (and leaves the hull unchanged) if the horizon is degenerate.
-  bool add_point(int p, int f0, Real threshold) {
+  bool add_point(int p, int f0, Real threshold, Spread spread, bool strict) {
     const int d = dim();
     const Real* x = point(p);
     ++stamp_;
@@ -499,19 +534,25 @@ class QuickhullEngine {
     fstamp_[f0] = stamp_;
     fdel_[f0] = 1;
     fvd_[f0] = distance(f0, x);
+    bool ambiguous = false;  // a deleted facet p is not > tol above, or a kept one not tol below
     for (std::size_t i = 0; i < visible_.size(); ++i) {
       const int f = visible_[i];
+      const bool expand = spread == Spread::kFlood || fvd_[f] > 0;
+      ambiguous |= !(fvd_[f] > tol_);
       const int* nb = fnbrs(f);
       for (int k = 0; k < d; ++k) {
         const int g = nb[k];
         if (fstamp_[g] != stamp_) {
           fstamp_[g] = stamp_;
           fvd_[g] = distance(g, x);
-          const bool del = fvd_[g] > threshold;
+          const bool del = fvd_[g] > (expand ? threshold : Real(0));
           fdel_[g] = del ? 1 : 0;
           if (del) visible_.push_back(g);
         }
-        if (!fdel_[g]) horizon_.push_back(Horizon{f, k, g, fvd_[f], fvd_[g]});
+        if (!fdel_[g]) {
+          horizon_.push_back(Horizon{f, k, g, fvd_[f], fvd_[g]});
+          ambiguous |= fvd_[g] > -tol_;
+        }
       }
     }
     // New facets: [p, sorted ridge vertices], neighbour 0 = the kept facet.
@@ -527,7 +568,12 @@ class QuickhullEngine {
         if (k != h.slot) v[c++] = dv[k];
       std::sort(v + 1, v + d);
       mnbrs(nf)[0] = h.kept;
-      if (d <= 3 || !rotate_plane(nf, h)) compute_plane(nf);
+      if (std::abs(h.dist_kept) <= tol_)
+        inherit_plane(nf, h.kept);
+      else if (std::abs(h.dist_deleted) <= tol_)
+        inherit_plane(nf, h.facet);
+      else if (d <= 3 || !rotate_plane(nf, h))
+        compute_plane(nf);
       newf_.push_back(nf);
       // fold check: the kept facet's vertex opposite the horizon ridge must not be above the
       // new facet (a flipped facet would cover part of the surface twice)
@@ -544,7 +590,7 @@ class QuickhullEngine {
       newf_.clear();
       return false;
     }
-    if (!match_new_facets()) {
+    if (!match_new_facets() || (strict && ambiguous && !cone_convex())) {
       for (const int nf : newf_) release_facet(nf);
       newf_.clear();
       return false;
@@ -578,6 +624,11 @@ class QuickhullEngine {
           }
         }
         if (best < 0) continue;
+        if (strict) {
+          for (const int nf : newf_) release_facet(nf);
+          newf_.clear();
+          return false;
+        }
         lost_.push_back(q);
         lost_.push_back(best);
       }
@@ -610,6 +661,26 @@ class QuickhullEngine {
     }
     for (const int nf : newf_)
       if (fhead_[nf] >= 0) pending_.push_back(nf);
+    return true;
+  }
+
+  /// True if every ridge between two new facets is convex within tol: the vertex of each new
+  /// facet opposite a shared ridge lies at most tol above the other facet's plane.
+  bool cone_convex() const {
+    const int d = dim();
+    for (const int f : newf_) {
+      const int* nb = fnbrs(f);
+      const int* v = fverts(f);
+      for (int k = 1; k < d; ++k) {
+        const int g = nb[k];
+        if (g < f) continue;  // each pair once, both directions
+        const int* gnb = fnbrs(g);
+        int l = 1;
+        while (l < d && gnb[l] != f) ++l;
+        if (distance(f, point(fverts(g)[l])) > tol_ || distance(g, point(v[k])) > tol_)
+          return false;
+      }
+    }
     return true;
   }
 
