@@ -10,8 +10,6 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <limits>
 #include <random>
 #include <string>
 
@@ -44,10 +42,7 @@ void expect_contains_float_rounded(const Eigen::MatrixXd& w, const std::string& 
   }
   ASSERT_EQ(hull.status(), HullStatus::kOk) << what;
   EXPECT_EQ(ws.num_skipped_points(), 0) << what;
-  double worst = -std::numeric_limits<double>::infinity();
-  for (int f = 0; f < hull.num_facets(); ++f)
-    worst =
-        std::max(worst, (hull.normals().col(f).transpose() * wr).maxCoeff() - hull.offsets()(f));
+  const double worst = detail::hull_max_excess(hull.normals(), hull.offsets(), wr);
   EXPECT_LE(worst, 2 * hull.tolerance()) << what << ": a point lies outside the hull";
   EXPECT_NEAR(hull.min_offset(), q.origin_margin(), 1e-9) << what;
   EXPECT_EQ(hull.min_offset() > hull.tolerance(), q.origin_margin() > hull.tolerance()) << what;

@@ -45,9 +45,8 @@ void expect_float_hull_contains(const Eigen::MatrixXd& w, const std::string& wha
   ASSERT_EQ(hull.status(), HullStatus::kOk) << what;
   EXPECT_EQ(ws.num_skipped_points(), 0) << what;
   const double tol = hull.tolerance();
-  const Eigen::MatrixXd n = hull.normals().cast<double>();
-  const Eigen::VectorXd b = hull.offsets().cast<double>();
-  const double worst = ((n.transpose() * wd).colwise() - b).maxCoeff();
+  const double worst =
+      detail::hull_max_excess(hull.normals().cast<double>(), hull.offsets().cast<double>(), wd);
   EXPECT_LE(worst, 2 * tol) << what << ": a point lies outside the hull";
   EXPECT_NEAR(hull.min_offset(), q.origin_margin(), 1e-6) << what;
   EXPECT_EQ(hull.min_offset() > tol, q.origin_margin() > tol) << what;

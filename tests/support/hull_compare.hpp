@@ -46,6 +46,13 @@ inline double hull_signed_excess(const Eigen::MatrixXd& normals, const Eigen::Ve
   return ((normals.transpose() * x) - offsets).maxCoeff();
 }
 
+/// max over facets and over the columns of `points` of nᵀx − b (≤ tol when the hull contains
+/// every point within tol).
+inline double hull_max_excess(const Eigen::MatrixXd& normals, const Eigen::VectorXd& offsets,
+                              const Eigen::MatrixXd& points) {
+  return ((normals.transpose() * points).colwise() - offsets).maxCoeff();
+}
+
 inline std::string set_text(const std::vector<int>& s, std::size_t max_items = 20) {
   std::ostringstream os;
   os << "{";
