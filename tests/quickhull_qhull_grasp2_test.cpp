@@ -67,13 +67,34 @@ TEST(QuickhullFloatRounded, SecondStreamContainsEveryPoint) {
   float_rounded_grasps(kRandomGraspSeed + 1, 40, 2);
 }
 
-// Was one of the two remaining B7 containment failures (outside by 0.33 before the
+/// Grasp `index` of the stream seeded with `seed`, float-rounded, contains every point.
+void expect_seeded_grasp_contains(unsigned seed, int index) {
+  std::mt19937 rng{seed};
+  for (int i = 0; i < index; ++i) (void)random_grasp(rng);
+  const TestGrasp g = random_grasp(rng);
+  expect_contains_float_rounded(g.wrenches, g.description + " #" + std::to_string(index) +
+                                                " of seed " + std::to_string(seed) +
+                                                " (float-rounded)");
+}
+
+// Was one of the two remaining B7 containment failures of session 3 (outside by 0.33 before the
 // convexity-checked insertions with inherited coplanar planes, docs/quickhull.md step 3).
 TEST(QuickhullFloatRounded, Seed8132Grasp5ContainsEveryPoint) {
-  std::mt19937 rng{8132};
-  for (int i = 0; i < 5; ++i) (void)random_grasp(rng);
-  const TestGrasp g = random_grasp(rng);
-  expect_contains_float_rounded(g.wrenches, g.description + " #5 of seed 8132 (float-rounded)");
+  expect_seeded_grasp_contains(8132, 5);
+}
+
+// Were the last two B7 containment failures (docs/known_hull_bugs.md): points 40 and 47 of
+// seed 8129 #13 ("box k=5 m=8 mu=0.703035 soft") were never inserted (every attempt folded at
+// a sliver, 0.29 outside); seed 8133 #36 ("box k=5 m=9 mu=0.400962 hard") left a vertex 6.6e-10
+// above a facet after an unchecked insertion, and its coplanar merge chained simplices whose
+// refit plane left a point 2e-9 outside. Fixed by the merged insertion and repair pass
+// (docs/quickhull.md step 4) and the split of non-coplanar merged groups (step 6).
+TEST(QuickhullFloatRounded, Seed8129Grasp13ContainsEveryPoint) {
+  expect_seeded_grasp_contains(8129, 13);
+}
+
+TEST(QuickhullFloatRounded, Seed8133Grasp36ContainsEveryPoint) {
+  expect_seeded_grasp_contains(8133, 36);
 }
 
 TEST(QuickhullFloatRounded, DexNetSetMatchesQhull) {

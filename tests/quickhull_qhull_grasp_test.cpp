@@ -26,7 +26,8 @@ TEST(QuickhullVsQhullGrasp, RandomGraspsDouble) { random_grasps_vs_qhull(kSeed, 
 /// quickhull<float, 6> of the float-rounded wrenches contains every input point (within 2 tol,
 /// in double), skips none, and its ε (min offset) and force-closure verdict match Qhull's on the
 /// same float values (double). Was bug B5 (points outside by up to 0.1 on 5 of 25 sets before
-/// the convexity-checked insertions and inherited coplanar planes, docs/quickhull.md step 3).
+/// the convexity-checked insertions and inherited coplanar planes, docs/quickhull.md step 3, and
+/// on 1 before the repair pass, step 4).
 void expect_float_hull_contains(const Eigen::MatrixXd& w, const std::string& what) {
   const Eigen::Matrix<float, 6, Eigen::Dynamic> wf = w.cast<float>();
   const Eigen::MatrixXd wd = wf.cast<double>();
@@ -52,31 +53,29 @@ void expect_float_hull_contains(const Eigen::MatrixXd& w, const std::string& wha
   EXPECT_EQ(hull.min_offset() > tol, q.origin_margin() > tol) << what;
 }
 
-// Known remaining failure of B5 (docs/known_hull_bugs.md): grasp #11 of this stream ("sphere
-// k=8 m=15 mu=0.661484 hard") leaves point 39 outside by 1.8e-3 (~100 tol); see the disabled
-// reproducer below.
-constexpr int kFloatContainmentKnownFailure = 11;
-
 TEST(QuickhullVsQhullGrasp, RandomGraspsFloatContainEveryPoint) {
   std::mt19937 rng{kSeed + 1};
   for (int i = 0; i < 25; ++i) {
     const TestGrasp g = random_grasp(rng);
-    if (i == kFloatContainmentKnownFailure || !run_case(i)) continue;
+    if (!run_case(i)) continue;
     expect_float_hull_contains(g.wrenches, g.description + " #" + std::to_string(i) + " (float)");
   }
 }
 
-// Known failure, bug B5 (remaining): the containment of grasp #11; re-enable when fixed.
-TEST(QuickhullVsQhullGrasp, DISABLED_RandomGraspFloatContainment11) {
+// Was the last B5 containment failure (docs/known_hull_bugs.md): grasp #11 of this stream
+// ("sphere k=8 m=15 mu=0.661484 hard") left point 39 outside by 1.8e-3 (~100 tol) after an
+// unchecked insertion of point 21; fixed by the repair pass (docs/quickhull.md step 4). Run on
+// its own so that the sanitizer builds, which sample every 4th case above, cover it too.
+TEST(QuickhullVsQhullGrasp, RandomGraspFloatContainment11) {
   std::mt19937 rng{kSeed + 1};
-  for (int i = 0; i < kFloatContainmentKnownFailure; ++i) (void)random_grasp(rng);
+  for (int i = 0; i < 11; ++i) (void)random_grasp(rng);
   const TestGrasp g = random_grasp(rng);
   expect_float_hull_contains(g.wrenches, g.description + " #11 (float)");
 }
 
-// Known failure, bug B5 (structure, open): float hulls vs Qhull facet by facet. Beyond #11's
-// containment, 7 of 25 sets still fail the checker: merged-facet vertices off their plane by up
-// to 7 tol (#1, #14, #20), adjacent facets coplanar within tol/2 (#8, #23), a ridge in two
+// Known failure, bug B5 (structure, open): float hulls vs Qhull facet by facet. Several of the
+// 25 sets still fail the checker (session 4 count, 8 of 25): merged-facet vertices off their plane
+// by up to 7 tol (#1, #14, #20), adjacent facets coplanar within tol/2 (#8, #23), a ridge in two
 // neighbours (#19), and #9's status. Re-enable when fixed.
 TEST(QuickhullVsQhullGrasp, DISABLED_RandomGraspsFloat) {
   std::mt19937 rng{kSeed + 1};

@@ -185,10 +185,12 @@ class QuickhullWorkspace {
   /// Moves the last hull out of the workspace.
   [[nodiscard]] Hull take_hull() { return std::move(hull_); }
 
-  /// Number of points the last compute() could not insert because every attempt (and four
-  /// deferred retries) produced a degenerate horizon. 0 on every double test set; > 0 on some
-  /// float grasp sets (docs/known_hull_bugs.md, B5). Such points may lie outside by more than
-  /// tol; callers may re-run with the columns in another order.
+  /// Number of input points the last compute() left more than tol outside its simplicial hull:
+  /// points that no insertion attempt could add, or vertices at which the surface stayed reflex,
+  /// after the bounded repair pass (docs/quickhull.md step 4). 0 on every double test set and on
+  /// the seeded float and float-rounded grasp test sets; > 0 on one known float grasp set
+  /// (docs/known_hull_bugs.md, B5). Such points may lie outside by more than tol; callers may
+  /// re-run with the columns in another order.
   [[nodiscard]] int num_skipped_points() const noexcept { return skipped_; }
 
  private:
@@ -366,6 +368,7 @@ class QuickhullWorkspace {
     parent_.resize(static_cast<std::size_t>(s));
     for (int a = 0; a < s; ++a) parent_[a] = a;
     fold_.assign(static_cast<std::size_t>(s), 0);
+    split_.assign(static_cast<std::size_t>(s), 0);
     orient_.assign(static_cast<std::size_t>(s), 2);  // 2: not computed yet
     // 1. merge coplanar neighbours
     if (options.merge_coplanar) {
@@ -415,6 +418,7 @@ class QuickhullWorkspace {
     const Real span_tol =
         std::min(Real(1e-6), std::max(Real(1e-13), 8 * tol / std::max(radius, tol)));
     int num_groups = 0;
+    int splits = 0;
     for (int pass = 0;; ++pass) {
       // 2. group ids in order of first appearance
       group_.assign(static_cast<std::size_t>(s), -1);
@@ -459,12 +463,19 @@ class QuickhullWorkspace {
         const int* gv = gv_.data() + b0;
         LD nrm[detail::kHullMaxDim];
         int sub[detail::kHullMaxDim] = {};
+        const bool engine_plane =
+            m == d && split_[static_cast<std::size_t>(gsimp_[group_begin_[g]])];
         if (m == d) {
           for (int k = 0; k < d; ++k) sub[k] = gv[k];
         } else {
           select_subset(gv, m, d, sub);
         }
-        {
+        if (engine_plane) {
+          // a simplex split off a non-coplanar group (below): its engine plane, which holds
+          // every point within tol, not the plane through its vertices (a sliver's may tilt)
+          const Real* ne = engine_.fnormal(simp_[gsimp_[group_begin_[g]]]);
+          for (int i = 0; i < d; ++i) nrm[i] = ne[i];
+        } else {
           // double QR when the subset is well conditioned, long double otherwise
           Real ad[detail::kHullMaxDim * detail::kHullMaxDim];
           Real nd[detail::kHullMaxDim];
@@ -488,7 +499,9 @@ class QuickhullWorkspace {
         }
         LD lo = 0, hi = 0;
         long_double_spread(gv, m, d, nrm, &lo, &hi);
+        bool refit = false;
         if (m > d && hi - lo > static_cast<LD>(tol) / 4) {
+          refit = true;
           LD mean[detail::kHullMaxDim] = {};
           for (int t = 0; t < m; ++t) {
             const Real* x = engine_.point(gv[t]);
@@ -518,6 +531,24 @@ class QuickhullWorkspace {
         }
         for (int i = 0; i < d; ++i) gnormal_[static_cast<std::size_t>(g) * d + i] = nrm[i];
         goffset_[g] = off;
+        // A least-squares refit means the group's vertices are not coplanar within tol/4: the
+        // pairwise coplanarity merge is not transitive, and on sliver-rich input (float-rounded
+        // wrenches) it can chain simplices whose vertices spread over 1e4-1e6 tol, whose refit
+        // plane leaves points outside (bug B7). Such a group is checked against every point
+        // (O(n), rare) and, if a point lies more than tol above it, split back into its
+        // simplices with their engine planes (docs/quickhull.md step 6).
+        if (refit && splits < 4 && !plane_contains_points(g, d, tol)) bad_.push_back(g);
+      }
+      if (!bad_.empty()) {
+        for (const int g : bad_)
+          for (int t = group_begin_[g]; t < group_begin_[g + 1]; ++t) {
+            const int a = gsimp_[t];
+            parent_[a] = a;
+            split_[static_cast<std::size_t>(a)] = 1;
+          }
+        bad_.clear();
+        ++splits;
+        continue;  // regroup (steps 2-4)
       }
       // 5. redundant (non-extreme) vertices: fewer than d incident facets, or incident normals
       //    of rank < d. Incidences bucketed by vertex (counting sort).
@@ -552,6 +583,7 @@ class QuickhullWorkspace {
         int extreme = 0;
         for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) extreme += redundant_[gv_[t]] ? 0 : 1;
         if (!gflat_[static_cast<std::size_t>(g)] && extreme >= d) continue;
+        if (split_[static_cast<std::size_t>(gsimp_[group_begin_[g]])]) continue;
         const int target = same_plane_group(g, d, tol);
         if (target < 0) continue;
         const int ra = find(gsimp_[group_begin_[g]]), rb = find(gsimp_[group_begin_[target]]);
@@ -645,6 +677,19 @@ class QuickhullWorkspace {
     return det > bound ? 1 : det < -bound ? -1 : 0;
   }
 
+  /// True if no input point lies more than tol above group g's refit plane.
+  bool plane_contains_points(int g, int d, Real tol) const {
+    const long double* nrm = gnormal_.data() + static_cast<std::size_t>(g) * d;
+    const long double lim = goffset_[static_cast<std::size_t>(g)] + static_cast<long double>(tol);
+    for (int q = 0; q < engine_.num_points(); ++q) {
+      const Real* x = engine_.point(q);
+      long double e = 0;
+      for (int i = 0; i < d; ++i) e += nrm[i] * static_cast<long double>(x[i]);
+      if (e > lim) return false;
+    }
+    return true;
+  }
+
   /// Distance from the interior point c to group g's plane (b - n^T c > 0).
   Real height(int g, int d, const Real* c) const {
     long double h = goffset_[static_cast<std::size_t>(g)];
@@ -705,6 +750,7 @@ class QuickhullWorkspace {
       for (int w = vbegin_[v]; w < vbegin_[v + 1]; ++w) {
         const int h = incid_[static_cast<std::size_t>(w)];
         if (h == g || gflat_[static_cast<std::size_t>(h)]) continue;
+        if (split_[static_cast<std::size_t>(gsimp_[group_begin_[h]])]) continue;
         const std::size_t size = static_cast<std::size_t>(gvbegin_[h + 1] - gvbegin_[h]);
         if (best >= 0 && size <= best_size) continue;
         if (!gflat_[static_cast<std::size_t>(g)]) {
@@ -852,6 +898,8 @@ class QuickhullWorkspace {
   std::vector<long double> gnormal_, goffset_;
   std::vector<Real> res_;
   std::vector<unsigned char> redundant_, gflat_, fold_;
+  std::vector<unsigned char> split_;  // per simplex: split off a non-coplanar group
+  std::vector<int> bad_;              // groups to split in this pass
   std::vector<signed char> orient_;
 };
 

@@ -118,6 +118,7 @@ class QuickhullEngine {
     for (int f = 0; f <= d; ++f)
       if (fhead_[f] >= 0) pending_.push_back(f);
     deferred_.clear();
+    dirty_ = false;
     for (int round = 0;; ++round) {
       while (!pending_.empty()) {
         const int f0 = pending_.back();
@@ -128,35 +129,87 @@ class QuickhullEngine {
           // Defer p: the hull around it changes as other points are added.
           remove_outside(f0, p);
           deferred_.push_back(p);
+          dirty_ = true;
           if (fhead_[f0] >= 0) pending_.push_back(f0);
         }
       }
-      if (deferred_.empty()) break;
-      // Retry deferred points against the current hull (O(F) each; rare).
-      retry_.swap(deferred_);
-      deferred_.clear();
-      for (const int p : retry_) {
-        int f0 = -1;
-        Real best = tol_;
-        for (int f = 0; f < facet_capacity(); ++f)
-          if (falive_[f]) {
-            const Real dist = distance(f, point(p));
-            if (dist > best) {
-              best = dist;
-              f0 = f;
-            }
-          }
-        if (f0 < 0) continue;  // inside now
-        if (round < 4) {
-          push_outside(f0, p, best);
-          pending_.push_back(f0);
-        } else {
-          ++skipped_;  // give up (counted)
-        }
+      if (!dirty_) break;
+      dirty_ = false;
+      const bool last = round >= kMaxRepairRounds;
+      bool changed = false;
+      const int outside = repair(!last, &changed);
+      if (outside == 0) break;
+      if (last || !changed) {
+        skipped_ = outside;  // give up (counted)
+        break;
       }
-      if (round >= 4) break;
+      dirty_ = true;  // check again after this round's insertions
     }
     return skipped_;
+  }
+
+  /// Repair pass (docs/quickhull.md step 4), run only after an unchecked or merged insertion or
+  /// a deferred point: such an insertion may leave a reflex cone, whose outside points were
+  /// filed with the new facets only, and a deferred point may be inside now. Every point is
+  /// tested against every facet (O(n F); beyond kRepairBudget point-facet pairs only the
+  /// deferred points, as before this pass existed). Returns the number more than tol outside;
+  /// with `act`, a non-vertex one is re-queued on the facet it is farthest above and a vertex
+  /// (the surface is reflex at it) is re-inserted by add_point_merged(); *changed is set if
+  /// either happened (else another round would find the same points).
+  int repair(bool act, bool* changed) {
+    const int d = dim();
+    int facets = 0;
+    ++stamp_;
+    for (int f = 0; f < facet_capacity(); ++f)
+      if (falive_[f]) {
+        ++facets;
+        const int* v = fverts(f);
+        for (int k = 0; k < d; ++k) vstamp_[v[k]] = stamp_;
+      }
+    const bool full = static_cast<double>(n_) * facets <= kRepairBudget;
+    retry_.clear();
+    if (full)
+      for (int q = 0; q < n_; ++q) retry_.push_back(q);
+    else
+      retry_.swap(deferred_);
+    deferred_.clear();
+    int outside = 0;
+    std::size_t reflex = 0;  // vertices outside a facet, moved to the front of retry_
+    for (const int q : retry_) {
+      Real best = tol_;
+      const int f0 = farthest_facet(q, &best);
+      if (f0 < 0) continue;
+      ++outside;
+      if (vstamp_[q] == stamp_) {
+        retry_[reflex++] = q;
+      } else if (act) {
+        push_outside(f0, q, best);
+        pending_.push_back(f0);
+        *changed = true;
+      }
+    }
+    if (act)
+      for (std::size_t i = 0; i < reflex; ++i) {
+        const int q = retry_[i];
+        Real best = tol_;
+        const int f0 = farthest_facet(q, &best);
+        if (f0 >= 0 && vertex_of_hull(q) && add_point_merged(q, f0)) *changed = true;
+      }
+    return outside;
+  }
+
+  /// The alive facet point q is farthest above, if more than *dist (updated); else -1.
+  int farthest_facet(int q, Real* dist) const {
+    int best = -1;
+    for (int f = 0; f < facet_capacity(); ++f)
+      if (falive_[f]) {
+        const Real e = distance(f, point(q));
+        if (e > *dist) {
+          *dist = e;
+          best = f;
+        }
+      }
+    return best;
   }
 
   // ---- facet access (valid after build) ----
@@ -205,7 +258,7 @@ class QuickhullEngine {
         add_point(p, f0, Real(0), Spread::kFlood, true) ||
         add_point(p, f0, -8 * t, Spread::kFlood, true) ||
         add_point(p, f0, -64 * t, Spread::kFlood, true) ||
-        add_point(p, f0, t, Spread::kFlood, true))
+        add_point(p, f0, t, Spread::kFlood, true) || add_point_merged(p, f0))
       return true;
     return add_point(p, f0, -t, Spread::kFlood, false) ||
            add_point(p, f0, -8 * t, Spread::kFlood, false) ||
@@ -558,46 +611,206 @@ class QuickhullEngine {
     // New facets: [p, sorted ridge vertices], neighbour 0 = the kept facet.
     newf_.clear();
     bool folded = false;
-    for (const Horizon& h : horizon_) {
-      const int nf = alloc_facet();
-      int* v = mverts(nf);
-      const int* dv = fverts(h.facet);
-      v[0] = p;
-      int c = 1;
-      for (int k = 0; k < d; ++k)
-        if (k != h.slot) v[c++] = dv[k];
-      std::sort(v + 1, v + d);
-      mnbrs(nf)[0] = h.kept;
-      if (std::abs(h.dist_kept) <= tol_)
-        inherit_plane(nf, h.kept);
-      else if (std::abs(h.dist_deleted) <= tol_)
-        inherit_plane(nf, h.facet);
-      else if (d <= 3 || !rotate_plane(nf, h))
-        compute_plane(nf);
-      newf_.push_back(nf);
-      // fold check: the kept facet's vertex opposite the horizon ridge must not be above the
-      // new facet (a flipped facet would cover part of the surface twice)
-      const int* kv = fverts(h.kept);
-      const int* kn = fnbrs(h.kept);
-      for (int k = 0; k < d; ++k)
-        if (kn[k] == h.facet) {
-          if (distance(nf, point(kv[k])) > tol_) folded = true;
-          break;
+    for (const Horizon& h : horizon_) folded |= new_facet_folds(p, h);
+    if (folded || !match_new_facets() || (strict && ambiguous && !cone_convex())) {
+      discard_new_facets();
+      return false;
+    }
+    return commit(p, strict);
+  }
+
+  /// Merged insertion (docs/quickhull.md step 4), the last checked attempt and the repair of a
+  /// vertex that sticks out of a facet: the deletion set starts as the -tol flood from f0 (plus
+  /// every facet incident to p when p is already a vertex) and grows by the kept facets at
+  /// every defect of the trial cone — a fold at a horizon ridge, a reflex ridge between two new
+  /// facets (both kept facets), a new-facet component other than the largest one (an island
+  /// of kept facets inside the deletion set) — until the cone is a convex closed manifold
+  /// within tol. Deleted vertices left above the cone are re-queued. This is the simplicial
+  /// counterpart of Qhull's merging of non-convex new facets into their neighbours (Barber et
+  /// al. 1996, "merged facets"; Qhull's concave merges): the facets that make the new surface
+  /// reflex are removed together instead of being committed. Bounded: at most
+  /// kMaxMergeSteps growth steps; false (hull unchanged) if no convex cone was found.
+  bool add_point_merged(int p, int f0) {
+    const int d = dim();
+    const Real* x = point(p);
+    ++stamp_;
+    visible_.clear();
+    const auto remove = [&](int f) {
+      fstamp_[f] = stamp_;
+      fdel_[f] = 1;
+      fvd_[f] = distance(f, x);
+      visible_.push_back(f);
+    };
+    remove(f0);
+    int star = 0;  // facets incident to p (p re-inserted as a vertex)
+    if (vertex_of_hull(p))
+      for (int f = 0; f < facet_capacity(); ++f)
+        if (falive_[f] && has_vertex(f, p)) {
+          ++star;
+          if (fstamp_[f] != stamp_) remove(f);
+        }
+    for (std::size_t i = 0; i < visible_.size(); ++i) {
+      const int* nb = fnbrs(visible_[i]);
+      for (int k = 0; k < d; ++k) {
+        const int g = nb[k];
+        if (fstamp_[g] == stamp_) continue;
+        fstamp_[g] = stamp_;
+        fvd_[g] = distance(g, x);
+        fdel_[g] = 0;
+        if (fvd_[g] > -tol_) remove(g);
+      }
+    }
+    for (int step = 0;; ++step) {
+      horizon_.clear();
+      for (const int f : visible_) {
+        const int* nb = fnbrs(f);
+        for (int k = 0; k < d; ++k) {
+          const int g = nb[k];
+          if (fstamp_[g] != stamp_) {
+            fstamp_[g] = stamp_;
+            fvd_[g] = distance(g, x);
+            fdel_[g] = 0;
+          }
+          if (!fdel_[g]) horizon_.push_back(Horizon{f, k, g, fvd_[f], fvd_[g]});
+        }
+      }
+      if (horizon_.empty()) return false;  // everything deleted
+      newf_.clear();
+      grow_.clear();
+      for (const Horizon& h : horizon_)
+        if (new_facet_folds(p, h)) grow_.push_back(h.kept);
+      if (grow_.empty()) {
+        if (!match_new_facets()) {
+          discard_new_facets();
+          return false;
+        }
+        reflex_and_island_facets();
+      }
+      if (grow_.empty()) break;
+      discard_new_facets();
+      if (step >= kMaxMergeSteps) return false;
+      for (const int g : grow_)
+        if (!fdel_[g]) {
+          fdel_[g] = 1;
+          visible_.push_back(g);
         }
     }
-    if (folded) {
-      for (const int nf : newf_) release_facet(nf);
-      newf_.clear();
-      return false;
+    // Every facet incident to p must be deleted (else p would be a vertex twice).
+    if (star > 0) {
+      int deleted = 0;
+      for (const int f : visible_) deleted += has_vertex(f, p) ? 1 : 0;
+      if (deleted != star) {
+        discard_new_facets();
+        return false;
+      }
     }
-    if (!match_new_facets() || (strict && ambiguous && !cone_convex())) {
-      for (const int nf : newf_) release_facet(nf);
-      newf_.clear();
-      return false;
+    dirty_ = true;  // interior points next to a deleted kept facet may be outside now
+    return commit(p, false);
+  }
+
+  bool has_vertex(int f, int q) const {
+    const int* v = fverts(f);
+    for (int k = 0; k < dim(); ++k)
+      if (v[k] == q) return true;
+    return false;
+  }
+
+  bool vertex_of_hull(int q) const {
+    for (int f = 0; f < facet_capacity(); ++f)
+      if (falive_[f] && has_vertex(f, q)) return true;
+    return false;
+  }
+
+  /// Appends to grow_ the kept facets of both new facets at every ridge between new facets that
+  /// is reflex by more than tol, and those of the new facets outside the largest connected
+  /// component of the cone.
+  void reflex_and_island_facets() {
+    const int d = dim();
+    for (const int f : newf_) {
+      const int* nb = fnbrs(f);
+      const int* v = fverts(f);
+      for (int k = 1; k < d; ++k) {
+        const int g = nb[k];
+        if (g < f) continue;
+        const int* gnb = fnbrs(g);
+        int l = 1;
+        while (l < d && gnb[l] != f) ++l;
+        if (distance(f, point(fverts(g)[l])) > tol_ || distance(g, point(v[k])) > tol_) {
+          grow_.push_back(nb[0]);
+          grow_.push_back(gnb[0]);
+        }
+      }
     }
-    // Vertices of deleted facets that are not on the new facets leave the hull: each must lie
-    // within tol below every new facet (deleting coplanar facets can otherwise cut them off);
-    // one that does not is re-queued as an outside point of the new facet it is farthest above.
+    // Connected components of the cone through new-new ridges (mark_: 1 + component id).
+    if (mark_.size() < falive_.size()) mark_.resize(falive_.size(), 0);
+    int comps = 0, best = 0;
+    std::size_t best_size = 0;
+    comp_.clear();
+    for (const int f : newf_) {
+      if (mark_[f] != 0) continue;
+      const std::size_t start = comp_.size();
+      ++comps;
+      mark_[f] = comps;
+      comp_.push_back(f);
+      for (std::size_t i = start; i < comp_.size(); ++i) {
+        const int* nb = fnbrs(comp_[i]);
+        for (int k = 1; k < d; ++k)
+          if (mark_[nb[k]] == 0) {
+            mark_[nb[k]] = comps;
+            comp_.push_back(nb[k]);
+          }
+      }
+      if (comp_.size() - start > best_size) {
+        best_size = comp_.size() - start;
+        best = comps;
+      }
+    }
+    for (const int f : newf_) {
+      if (comps > 1 && mark_[f] != best) grow_.push_back(fnbrs(f)[0]);
+      mark_[f] = 0;
+    }
+  }
+
+  /// Creates the new facet [p, ridge of h] (neighbour 0 = the kept facet) and appends it to
+  /// newf_. Returns true if it folds over the kept facet: the kept facet's vertex opposite the
+  /// horizon ridge lies more than tol above it (it would cover part of the surface twice).
+  bool new_facet_folds(int p, const Horizon& h) {
+    const int d = dim();
+    const int nf = alloc_facet();
+    int* v = mverts(nf);
+    const int* dv = fverts(h.facet);
+    v[0] = p;
+    int c = 1;
+    for (int k = 0; k < d; ++k)
+      if (k != h.slot) v[c++] = dv[k];
+    std::sort(v + 1, v + d);
+    mnbrs(nf)[0] = h.kept;
+    if (std::abs(h.dist_kept) <= tol_)
+      inherit_plane(nf, h.kept);
+    else if (std::abs(h.dist_deleted) <= tol_)
+      inherit_plane(nf, h.facet);
+    else if (d <= 3 || !rotate_plane(nf, h))
+      compute_plane(nf);
+    newf_.push_back(nf);
+    const int* kv = fverts(h.kept);
+    const int* kn = fnbrs(h.kept);
+    for (int k = 0; k < d; ++k)
+      if (kn[k] == h.facet) return distance(nf, point(kv[k])) > tol_;
+    return false;
+  }
+
+  void discard_new_facets() {
+    for (const int nf : newf_) release_facet(nf);
+    newf_.clear();
+  }
+
+  /// Commits the cone newf_ over horizon_ (deleting visible_). Vertices of deleted facets that
+  /// are not on the new facets leave the hull: each must lie within tol below every new facet
+  /// (deleting coplanar facets can otherwise cut them off). Strict: such a vertex rejects the
+  /// attempt (false, nothing changed); otherwise it is re-queued as an outside point of the new
+  /// facet it is farthest above.
+  bool commit(int p, bool strict) {
+    const int d = dim();
     lost_.clear();
     bool any_coplanar = false;
     for (const int f : visible_) any_coplanar |= !(fvd_[f] > 0);
@@ -625,8 +838,7 @@ class QuickhullEngine {
         }
         if (best < 0) continue;
         if (strict) {
-          for (const int nf : newf_) release_facet(nf);
-          newf_.clear();
+          discard_new_facets();
           return false;
         }
         lost_.push_back(q);
@@ -634,6 +846,7 @@ class QuickhullEngine {
       }
     }
     // Commit: re-link kept facets, retire deleted ones, redistribute their outside points.
+    if (!strict) dirty_ = true;
     for (std::size_t i = 0; i < horizon_.size(); ++i) {
       const Horizon& h = horizon_[i];
       int* nb = mnbrs(h.kept);
@@ -697,8 +910,14 @@ class QuickhullEngine {
   Real tol_ = 0;
   Real rotate_tol_ = 0;
   Real sliver_height_ = 0;  // facets lower than this get double-double planes
+  static constexpr int kMaxRepairRounds = 8;
+  static constexpr double kRepairBudget = 1 << 26;  // point-facet pairs of a full repair scan
   int stamp_ = 0;
   int skipped_ = 0;
+  bool dirty_ = false;
+  static constexpr int kMaxMergeSteps = 64;
+  std::vector<int> grow_, comp_;  // add_point_merged: facets to delete next, component BFS
+  std::vector<int> mark_;         // per facet scratch of add_point_merged (0 outside it)
   std::vector<Real> pts_;
   int pivots_[kHullMaxDim + 1] = {};
   Real basis_[kHullMaxDim * kHullMaxDim] = {};
