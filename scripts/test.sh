@@ -43,8 +43,10 @@ stage_done "[3/4] benchmark smoke run"
 
 echo "=== [4/4] ASan + UBSan build + ctest"
 # -g1 (line tables only): sanitizer reports still show file:line for every frame, and the build
-# is about a quarter faster than with full debug info (-g).
-cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
+# is about a quarter faster than with full debug info (-g). -Og instead of -O1: with both
+# sanitizers GCC's -O1 inlining multiplies the instrumented code; -Og compiled the test files
+# in 0.6-0.9x the CPU time, and the tests run 1.1-1.6x longer (docs/performance.md, CI time).
+cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-Og -g1" \
       -DGRASPKIT_SANITIZE=ON -DGRASPKIT_WARNINGS_AS_ERRORS=ON -DGRASPKIT_BUILD_BENCHMARKS=OFF \
       -DGRASPKIT_BUILD_EXAMPLES=OFF -DGRASPKIT_INSTALL=OFF >/dev/null
 cmake --build build/asan -j "$jobs"

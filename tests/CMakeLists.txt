@@ -11,9 +11,10 @@ find_package(CGAL QUIET)
 # * Release tests build at -O1 instead of -O3 (benchmarks stay -O3; the test run takes seconds,
 #   and the library's SIMD kernels are explicit intrinsics, so no code path depends on -O2/-O3);
 # * the heavy hull / origin-query / quality class templates are compiled once, in
-#   graspkit_test_instances, and declared `extern template` in every test through a forced
-#   include (support/extern_templates.hpp). The _cgal_test files keep plain implicit
-#   instantiation because CGAL adds its own floating-point flags.
+#   graspkit_test_instances, and declared `extern template` in every test through the
+#   precompiled header below (support/test_pch.hpp includes support/extern_templates.hpp).
+#   The _cgal_test files keep plain implicit instantiation because CGAL adds its own
+#   floating-point flags.
 function(graspkit_test_opt_level tgt)
   target_compile_options(${tgt} PRIVATE $<$<CONFIG:Release>:-O1>)
 endfunction()
@@ -35,6 +36,26 @@ target_link_libraries(graspkit_test_support PUBLIC graspkit_test_instances)
 graspkit_own_target_flags(graspkit_test_support)
 graspkit_test_opt_level(graspkit_test_support)
 
+# One precompiled header for every non-CGAL test: GoogleTest, Eigen and the extern-template
+# declarations (support/test_pch.hpp). Parsing those costs ~2.5 s per test file; the .gch is
+# built once, by graspkit_test_pch, whose flags and definitions are those of the tests
+# (GCC uses a .gch only when they match; -Winvalid-pch with -Werror turns a mismatch into an
+# error instead of a silent slow build).
+set(GRASPKIT_TEST_DEFINITIONS
+    GRASPKIT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    GRASPKIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+add_library(graspkit_test_pch OBJECT support/test_pch.cpp)
+target_include_directories(graspkit_test_pch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(graspkit_test_pch PRIVATE graspkit::graspkit graspkit::parallel GTest::gtest
+                      GTest::gmock Qhull::qhull_r)
+if(TARGET graspkit::io)
+  target_link_libraries(graspkit_test_pch PRIVATE graspkit::io)
+endif()
+target_compile_definitions(graspkit_test_pch PRIVATE ${GRASPKIT_TEST_DEFINITIONS})
+graspkit_own_target_flags(graspkit_test_pch)
+graspkit_test_opt_level(graspkit_test_pch)
+target_precompile_headers(graspkit_test_pch PRIVATE support/test_pch.hpp)
+
 foreach(src ${GRASPKIT_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   if(name MATCHES "_cgal_test$" AND NOT CGAL_FOUND)
@@ -54,13 +75,11 @@ foreach(src ${GRASPKIT_TEST_SOURCES})
   if(name MATCHES "_cgal_test$")
     target_link_libraries(${name} PRIVATE CGAL::CGAL)
   else()
-    target_compile_options(${name} PRIVATE
-      "SHELL:-include ${CMAKE_CURRENT_SOURCE_DIR}/support/extern_templates.hpp")
+    # The precompiled header also brings the extern-template declarations.
+    target_precompile_headers(${name} REUSE_FROM graspkit_test_pch)
     target_link_libraries(${name} PRIVATE graspkit_test_instances)
   endif()
-  target_compile_definitions(${name} PRIVATE
-    GRASPKIT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
-    GRASPKIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  target_compile_definitions(${name} PRIVATE ${GRASPKIT_TEST_DEFINITIONS})
   graspkit_own_target_flags(${name})
   graspkit_test_opt_level(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

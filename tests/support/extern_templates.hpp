@@ -1,10 +1,10 @@
 // Build-time helper (not part of any test's logic): the heavy hull / origin-query / quality
 // class templates are instantiated once, in tests/support/explicit_instances_*.cpp, instead of
-// again in every test translation unit. tests/CMakeLists.txt force-includes this header
-// (-include) into every test, and links the static library built from those files. The code
-// under test is the same header code, compiled with the same flags; only where it is compiled
-// changes. Keep the list in sync with GRASPKIT_TEST_INSTANCES below when a class template's
-// name or parameters change.
+// again in every test translation unit. Every non-CGAL test gets this header through its
+// precompiled header (support/test_pch.hpp, see tests/CMakeLists.txt) and links the static
+// library built from those files. The code under test is the same header code, compiled with
+// the same flags; only where it is compiled changes. Keep the list in sync with
+// GRASPKIT_TEST_INSTANCES below when a class template's name or parameters change.
 #pragma once
 
 #include <Eigen/Core>

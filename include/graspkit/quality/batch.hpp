@@ -92,11 +92,12 @@ template <typename Scalar, int Dim>
   detail::check_quality_options(options, kFn);
   const int threads = detail::batch_threads(batch.num_threads, wrench_sets.size(), kFn);
   std::vector<FerrariCannyResult<Scalar>> out(wrench_sets.size());
-  detail::run_batch<Dim>(wrench_sets.size(), threads, kFn,
-                         [&](detail::QualityEvaluator<Dim>& ev, std::size_t i) {
-                           out[i] = detail::ferrari_canny_with(ev, wrench_sets[i], options, false,
-                                                               "graspkit::ferrari_canny");
-                         });
+  constexpr int kEvalDim = detail::evaluator_dim(Dim);
+  detail::run_batch<kEvalDim>(wrench_sets.size(), threads, kFn,
+                              [&](detail::QualityEvaluator<kEvalDim>& ev, std::size_t i) {
+                                out[i] = detail::ferrari_canny_with(
+                                    ev, wrench_sets[i], options, false, "graspkit::ferrari_canny");
+                              });
   return out;
 }
 
@@ -111,14 +112,15 @@ template <typename Scalar, int Dim>
   detail::check_quality_options(options, kFn);
   const int threads = detail::batch_threads(batch.num_threads, wrench_sets.size(), kFn);
   std::vector<unsigned char> flags(wrench_sets.size(), 0);  // one byte per grasp: no data race
-  detail::run_batch<Dim>(wrench_sets.size(), threads, kFn,
-                         [&](detail::QualityEvaluator<Dim>& ev, std::size_t i) {
-                           flags[i] = detail::ferrari_canny_with(ev, wrench_sets[i], options, true,
-                                                                 "graspkit::is_force_closure")
-                                              .force_closure
-                                          ? 1
-                                          : 0;
-                         });
+  constexpr int kEvalDim = detail::evaluator_dim(Dim);
+  detail::run_batch<kEvalDim>(
+      wrench_sets.size(), threads, kFn, [&](detail::QualityEvaluator<kEvalDim>& ev, std::size_t i) {
+        flags[i] = detail::ferrari_canny_with(ev, wrench_sets[i], options, true,
+                                              "graspkit::is_force_closure")
+                           .force_closure
+                       ? 1
+                       : 0;
+      });
   return std::vector<bool>(flags.begin(), flags.end());
 }
 

@@ -116,6 +116,13 @@ int affine_rank(const Eigen::Matrix<double, Dim, Eigen::Dynamic>& W, double tol)
   return rank;
 }
 
+/// Dimension of the evaluator used for W with `rows` compile-time rows: 6-row input (spatial
+/// wrenches) keeps the fixed-size evaluator; every other row count (2..5 fixed, or
+/// Eigen::Dynamic) uses the run-time-dimension one. A program then compiles at most two copies
+/// of the hull and origin-query engines for quality, however many matrix shapes it passes; the
+/// results do not depend on the choice (both run the same double arithmetic).
+constexpr int evaluator_dim(int rows) { return rows == 6 ? 6 : Eigen::Dynamic; }
+
 /// Evaluates the origin against conv(W) (W in double). Holds a reusable Quickhull workspace
 /// (one evaluator per thread).
 template <int Dim>
@@ -298,7 +305,7 @@ template <typename Derived>
 [[nodiscard]] FerrariCannyResult<typename Derived::Scalar> ferrari_canny(
     const Eigen::MatrixBase<Derived>& W,
     const QualityOptions<typename Derived::Scalar>& options = {}) {
-  detail::QualityEvaluator<Derived::RowsAtCompileTime> ev;
+  detail::QualityEvaluator<detail::evaluator_dim(Derived::RowsAtCompileTime)> ev;
   return detail::ferrari_canny_with(ev, W, options, false, "graspkit::ferrari_canny");
 }
 

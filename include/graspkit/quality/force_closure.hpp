@@ -29,7 +29,7 @@ namespace graspkit {
 template <typename Derived>
 [[nodiscard]] bool is_force_closure(const Eigen::MatrixBase<Derived>& W,
                                     const QualityOptions<typename Derived::Scalar>& options = {}) {
-  detail::QualityEvaluator<Derived::RowsAtCompileTime> ev;
+  detail::QualityEvaluator<detail::evaluator_dim(Derived::RowsAtCompileTime)> ev;
   return detail::ferrari_canny_with(ev, W, options, true, "graspkit::is_force_closure")
       .force_closure;
 }

@@ -1,0 +1,1 @@
+// Owner of the tests' precompiled header (support/test_pch.hpp); compiles nothing else.
