@@ -73,6 +73,16 @@ TEST(QuickhullVsQhullGrasp, RandomGraspFloatContainment11) {
   expect_float_hull_contains(g.wrenches, g.description + " #11 (float)");
 }
 
+// Known failure, bug B5 (containment, open; found in session 5): grasp #36 of the stream
+// kSeed + 2 ("box k=7 m=16 mu=0.684629 soft") leaves points 0.185 (~1e4 tol) outside its float
+// hull and num_skipped_points() reports 22 (docs/known_hull_bugs.md). Re-enable when fixed.
+TEST(QuickhullVsQhullGrasp, DISABLED_RandomGraspFloatContainmentSeed8130Grasp36) {
+  std::mt19937 rng{kSeed + 2};
+  for (int i = 0; i < 36; ++i) (void)random_grasp(rng);
+  const TestGrasp g = random_grasp(rng);
+  expect_float_hull_contains(g.wrenches, g.description + " seed 8130 #36 (float)");
+}
+
 // Known failure, bug B5 (structure, open): float hulls vs Qhull facet by facet. Several of the
 // 25 sets still fail the checker (session 4 count, 8 of 25): merged-facet vertices off their plane
 // by up to 7 tol (#1, #14, #20), adjacent facets coplanar within tol/2 (#8, #23), a ridge in two
