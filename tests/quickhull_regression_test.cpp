@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -159,6 +160,34 @@ TEST(QuickhullRegression, DexNetEpsilonMatchesQhull) {
 TEST(QuickhullRegression, RankFiveSubspaceHull) {
   const RegressionCase c = load_case("two_hard_fingers_rank5.txt");
   expect_lower_dimensional<double, 6>(c.points, 5, c.name);
+}
+
+// Points on the surface of the cube [-1, 1]^3 (corners excluded) with Gaussian noise of
+// 1-3 tolerances (tol ≈ 3e-14 here): near-coplanar clusters at the scale of the thick facets.
+// The session-4 engine left points 6-15 tol outside at 2000 points (3e3 tol at 1e4, 2e11 tol
+// and 168 skipped points at 1e5); the repair pass of docs/quickhull.md step 4 keeps every point
+// within tol. (Containment only: the merged structure still has adjacent facets within the
+// checker's coplanarity tolerance here, docs/known_hull_bugs.md.)
+TEST(QuickhullRegression, NoisyCubeSurfaceContainsEveryPoint) {
+  for (const double noise : {3e-14, 1e-13}) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::normal_distribution<double> gauss(0, 1);
+    Eigen::Matrix3Xd P(3, 2000);
+    for (Eigen::Index j = 0; j < P.cols(); ++j) {
+      const unsigned face = static_cast<unsigned>(rng() % 6);
+      Eigen::Vector3d x(u(rng), u(rng), u(rng));
+      x(face / 2) = face % 2 ? 1.0 : -1.0;
+      for (int i = 0; i < 3; ++i) x(i) += noise * gauss(rng);
+      P.col(j) = x;
+    }
+    QuickhullWorkspace<double, 3> ws;
+    const auto& hull = ws.compute(P);
+    ASSERT_EQ(hull.status(), HullStatus::kOk) << "noise " << noise;
+    EXPECT_EQ(ws.num_skipped_points(), 0) << "noise " << noise;
+    const Eigen::MatrixXd excess = (hull.normals().transpose() * P).colwise() - hull.offsets();
+    EXPECT_LE(excess.maxCoeff(), 2 * hull.tolerance()) << "noise " << noise;
+  }
 }
 
 }  // namespace
