@@ -9,7 +9,9 @@
 // Families (the argument indexes the input table, the label names it):
 //   Eps_*      : Ferrari–Canny ε (min facet offset) and force-closure verdict of 6-D sets
 //                (Quickhull, origin_query exact ε and early-exit verdict, quality API)
-//   Hull3D_*   : full 3-D hull of 10^3..10^5 points (ball, sphere, cube)
+//   Hull3D_*   : full 3-D hull of 10^3..10^5 points (ball, sphere, cube, and a cube surface
+//                with Gaussian noise 1e-13, nearly coplanar at the hull tolerance: the input
+//                that runs graspkit's repair pass, docs/known_hull_bugs.md)
 
 #include <benchmark/benchmark.h>
 
@@ -28,6 +30,7 @@ namespace {
 
 using graspkit::test::ball_points;
 using graspkit::test::cube_points;
+using graspkit::test::noisy_cube_surface_points;
 using graspkit::test::sphere_points;
 using Wrenches = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 
@@ -150,18 +153,19 @@ struct Case3 {
 };
 
 const Case3& case3(benchmark::State& state) {
-  static std::vector<Case3> cache(9);
-  const int kind = static_cast<int>(state.range(0));  // 0 ball, 1 sphere, 2 cube
+  static std::vector<Case3> cache(12);
+  const int kind = static_cast<int>(state.range(0));  // 0 ball, 1 sphere, 2 cube, 3 noisy cube
   const int n = static_cast<int>(state.range(1));
   const int slot = kind * 3 + (n == 1000 ? 0 : n == 10000 ? 1 : 2);
   Case3& c = cache[static_cast<std::size_t>(slot)];
   if (c.p.cols() != n) {
     std::mt19937 rng{777u + static_cast<unsigned>(slot)};
-    const char* names[] = {"ball", "sphere", "cube"};
+    const char* names[] = {"ball", "sphere", "cube", "noisy_cube_surface"};
     c.name = std::string(names[kind]) + "_" + std::to_string(n);
-    c.p = kind == 0   ? ball_points(3, n, rng)
-          : kind == 1 ? sphere_points(3, n, rng)
-                      : cube_points(3, n, rng);
+    c.p = kind == 0   ? Eigen::Matrix3Xd(ball_points(3, n, rng))
+          : kind == 1 ? Eigen::Matrix3Xd(sphere_points(3, n, rng))
+          : kind == 2 ? Eigen::Matrix3Xd(cube_points(3, n, rng))
+                      : noisy_cube_surface_points(n, 1e-13, rng);
   }
   state.SetLabel(c.name);
   return c;
@@ -194,7 +198,7 @@ void Hull3D_Graspkit(benchmark::State& state) {
 }
 
 void hull3_args(benchmark::internal::Benchmark* b) {
-  for (int kind = 0; kind < 3; ++kind) {
+  for (int kind = 0; kind < 4; ++kind) {
     for (int n : {1000, 10000, 100000}) b->Args({kind, n});
   }
   b->Unit(benchmark::kMillisecond);

@@ -20,6 +20,8 @@ function(graspkit_test_opt_level tgt)
 endfunction()
 add_library(graspkit_test_instances STATIC
             support/explicit_instances_quickhull.cpp
+            support/explicit_instances_quickhull_23.cpp
+            support/explicit_instances_quickhull_45.cpp
             support/explicit_instances_origin_query.cpp
             support/explicit_instances_quality.cpp)
 target_include_directories(graspkit_test_instances PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -171,16 +171,7 @@ TEST(QuickhullRegression, RankFiveSubspaceHull) {
 TEST(QuickhullRegression, NoisyCubeSurfaceContainsEveryPoint) {
   for (const double noise : {3e-14, 1e-13}) {
     std::mt19937 rng(7);
-    std::uniform_real_distribution<double> u(-1, 1);
-    std::normal_distribution<double> gauss(0, 1);
-    Eigen::Matrix3Xd P(3, 2000);
-    for (Eigen::Index j = 0; j < P.cols(); ++j) {
-      const unsigned face = static_cast<unsigned>(rng() % 6);
-      Eigen::Vector3d x(u(rng), u(rng), u(rng));
-      x(face / 2) = face % 2 ? 1.0 : -1.0;
-      for (int i = 0; i < 3; ++i) x(i) += noise * gauss(rng);
-      P.col(j) = x;
-    }
+    const Eigen::Matrix3Xd P = noisy_cube_surface_points(2000, noise, rng);
     QuickhullWorkspace<double, 3> ws;
     const auto& hull = ws.compute(P);
     ASSERT_EQ(hull.status(), HullStatus::kOk) << "noise " << noise;

@@ -30,44 +30,8 @@ struct BruteFacet {
 /// All facet hyperplanes of conv(points) by enumerating every Dim-subset: a subset spanning a
 /// (Dim−1)-flat whose hyperplane has every point on one side (within tol) gives a facet plane.
 /// Duplicate planes are removed. Cost C(N, Dim)·N·Dim.
-inline std::vector<BruteFacet> brute_force_facets(const Eigen::MatrixXd& points, double tol) {
-  const int d = static_cast<int>(points.rows());
-  const int n = static_cast<int>(points.cols());
-  std::vector<BruteFacet> out;
-  std::vector<int> idx(static_cast<std::size_t>(d));
-  std::function<void(int, int)> rec = [&](int start, int depth) {
-    if (depth == d) {
-      Eigen::MatrixXd e(d, d - 1);
-      for (int k = 1; k < d; ++k) e.col(k - 1) = points.col(idx[k]) - points.col(idx[0]);
-      Eigen::JacobiSVD<Eigen::MatrixXd> svd(e.transpose(), Eigen::ComputeFullV);
-      const Eigen::VectorXd sv = svd.singularValues();
-      if (d > 1 && sv(d - 2) <= 1e-9 * std::max(1.0, sv(0))) return;
-      Eigen::VectorXd nrm = svd.matrixV().col(d - 1);
-      double b = nrm.dot(points.col(idx[0]));
-      const Eigen::VectorXd dist = (nrm.transpose() * points).transpose().array() - b;
-      if (dist.maxCoeff() > tol) {
-        if (dist.minCoeff() < -tol) return;
-        nrm = -nrm;
-        b = -b;
-      }
-      for (const auto& f : out)
-        if ((f.normal - nrm).norm() < 1e-7 && std::abs(f.offset - b) < 1e-7) return;
-      BruteFacet f;
-      f.normal = nrm;
-      f.offset = b;
-      for (int j = 0; j < n; ++j)
-        if (std::abs(nrm.dot(points.col(j)) - b) <= tol) f.on_plane.push_back(j);
-      out.push_back(f);
-      return;
-    }
-    for (int i = start; i < n; ++i) {
-      idx[static_cast<std::size_t>(depth)] = i;
-      rec(i + 1, depth + 1);
-    }
-  };
-  rec(0, 0);
-  return out;
-}
+/// (Defined in tests/support/test_support.cpp, compiled once.)
+std::vector<BruteFacet> brute_force_facets(const Eigen::MatrixXd& points, double tol);
 
 /// Every hull facet matches one brute-force plane (normal and offset within `plane_tol`) and
 /// the facet counts agree; facet vertices lie on the matched plane.

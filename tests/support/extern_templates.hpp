@@ -14,27 +14,41 @@
 #include "graspkit/quality/ferrari_canny.hpp"
 
 // KW is `extern` (declaration, in every test) or empty (definition, in explicit_instances_*.cpp).
-#define GRASPKIT_TEST_INSTANCES_QUICKHULL(KW)                             \
-  KW template class graspkit::detail::QuickhullEngine<Eigen::Dynamic>;    \
-  KW template class graspkit::detail::QuickhullEngine<6>;                 \
-  KW template class graspkit::detail::QuickhullEngine<3>;                 \
-  KW template class graspkit::QuickhullWorkspace<double, Eigen::Dynamic>; \
-  KW template class graspkit::QuickhullWorkspace<double, 6>;              \
-  KW template class graspkit::QuickhullWorkspace<double, 3>;              \
-  KW template class graspkit::QuickhullWorkspace<float, Eigen::Dynamic>;  \
-  KW template class graspkit::ConvexHull<double, Eigen::Dynamic>;         \
-  KW template class graspkit::ConvexHull<double, 6>;
+#define GRASPKIT_TEST_INSTANCES_QUICKHULL_DIM(D, KW)         \
+  KW template class graspkit::detail::QuickhullEngine<D>;    \
+  KW template class graspkit::QuickhullWorkspace<double, D>; \
+  KW template class graspkit::QuickhullWorkspace<float, D>;  \
+  KW template class graspkit::ConvexHull<double, D>;         \
+  KW template class graspkit::ConvexHull<float, D>;
+// One group per file of explicit definitions (explicit_instances_quickhull*.cpp), so that the
+// engines of different dimensions compile in parallel.
+#define GRASPKIT_TEST_INSTANCES_QUICKHULL(KW)               \
+  GRASPKIT_TEST_INSTANCES_QUICKHULL_DIM(Eigen::Dynamic, KW) \
+  GRASPKIT_TEST_INSTANCES_QUICKHULL_DIM(6, KW)
+#define GRASPKIT_TEST_INSTANCES_QUICKHULL_23(KW) \
+  GRASPKIT_TEST_INSTANCES_QUICKHULL_DIM(2, KW)   \
+  GRASPKIT_TEST_INSTANCES_QUICKHULL_DIM(3, KW)
+#define GRASPKIT_TEST_INSTANCES_QUICKHULL_45(KW) \
+  GRASPKIT_TEST_INSTANCES_QUICKHULL_DIM(4, KW)   \
+  GRASPKIT_TEST_INSTANCES_QUICKHULL_DIM(5, KW)
 #define GRASPKIT_TEST_INSTANCES_ORIGIN_QUERY(KW)                         \
   KW template class graspkit::detail::OriginQueryEngine<6>;              \
   KW template class graspkit::detail::OriginQueryEngine<Eigen::Dynamic>; \
   KW template class graspkit::OriginQueryWorkspace<double, 6>;           \
   KW template class graspkit::OriginQueryWorkspace<double, Eigen::Dynamic>;
-#define GRASPKIT_TEST_INSTANCES_QUALITY(KW)                \
-  KW template class graspkit::detail::QualityEvaluator<6>; \
-  KW template class graspkit::detail::QualityEvaluator<Eigen::Dynamic>;
+#define GRASPKIT_TEST_INSTANCES_MIN_NORM(S, D, KW)                                            \
+  KW template graspkit::MinNormPointResult<S, D> graspkit::detail::min_norm_point_impl<S, D>( \
+      const Eigen::Matrix<S, D, Eigen::Dynamic>&, const graspkit::MinNormPointOptions<S>&);
+#define GRASPKIT_TEST_INSTANCES_QUALITY(KW)                             \
+  KW template class graspkit::detail::QualityEvaluator<6>;              \
+  KW template class graspkit::detail::QualityEvaluator<Eigen::Dynamic>; \
+  GRASPKIT_TEST_INSTANCES_MIN_NORM(double, 6, KW)                       \
+  GRASPKIT_TEST_INSTANCES_MIN_NORM(double, Eigen::Dynamic, KW)
 
 #ifndef GRASPKIT_TEST_DEFINE_INSTANCES
 GRASPKIT_TEST_INSTANCES_QUICKHULL(extern)
+GRASPKIT_TEST_INSTANCES_QUICKHULL_23(extern)
+GRASPKIT_TEST_INSTANCES_QUICKHULL_45(extern)
 GRASPKIT_TEST_INSTANCES_ORIGIN_QUERY(extern)
 GRASPKIT_TEST_INSTANCES_QUALITY(extern)
 #endif

@@ -70,6 +70,24 @@ Eigen::MatrixXd cube_points(int dim, int n, Rng& rng) {
   return p;
 }
 
+/// `n` points on the surface of the cube [−1, 1]³, each on a face drawn uniformly, then moved by
+/// Gaussian noise of standard deviation `noise` in every coordinate: nearly coplanar groups at
+/// the scale of the hull tolerance (docs/known_hull_bugs.md, "noisy cube surface").
+template <typename Rng>
+Eigen::Matrix3Xd noisy_cube_surface_points(int n, double noise, Rng& rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::normal_distribution<double> gauss(0, 1);
+  Eigen::Matrix3Xd p(3, n);
+  for (Eigen::Index j = 0; j < p.cols(); ++j) {
+    const unsigned face = static_cast<unsigned>(rng() % 6);
+    Eigen::Vector3d x(u(rng), u(rng), u(rng));
+    x(face / 2) = face % 2 ? 1.0 : -1.0;
+    for (int i = 0; i < 3; ++i) x(i) += noise * gauss(rng);
+    p.col(j) = x;
+  }
+  return p;
+}
+
 /// `n` points on the surface of [−1, 1]^dim (exactly coplanar in groups of ~n / 2dim), plus the
 /// 2^dim corners first so that the hull is exactly the cube.
 template <typename Rng>

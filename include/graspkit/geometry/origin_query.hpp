@@ -125,6 +125,13 @@ class OriginQueryWorkspace {
                 "graspkit::OriginQueryWorkspace: Dim must be 2..8 or Eigen::Dynamic");
 
  public:
+  OriginQueryWorkspace();
+  ~OriginQueryWorkspace();
+  OriginQueryWorkspace(const OriginQueryWorkspace&) = default;
+  OriginQueryWorkspace(OriginQueryWorkspace&&) = default;
+  OriginQueryWorkspace& operator=(const OriginQueryWorkspace&) = default;
+  OriginQueryWorkspace& operator=(OriginQueryWorkspace&&) = default;
+
   /// Classifies the origin against conv(points) (Dim × N, one point per column).
   /// @throws std::invalid_argument if points.rows() != Dim (outside 2..8 for Eigen::Dynamic),
   ///         if a coordinate is NaN or infinite, or if an option is negative / not finite.
@@ -241,154 +248,166 @@ class OriginQueryWorkspace {
     }
   }
 
-  OriginQueryResult<Scalar> solve(const OriginQueryOptions<Scalar>& options) {
-    OriginQueryResult<Scalar> res;
-    const int d = engine_.dim();
-    const int n = engine_.num_points();
-    res.normal.setZero(d);
-    if (n == 0) return res;
-    const Real tol = detail::hull_distance_tolerance(static_cast<Real>(options.absolute_tolerance),
-                                                     static_cast<Real>(options.relative_tolerance),
-                                                     engine_.radius(), engine_.max_abs(), d);
-    res.tolerance = static_cast<Scalar>(tol);
-    const int rank = engine_.compute_rank(tol);
-    res.affine_rank = rank;
-    if (rank < d) {
-      res.status = OriginStatus::kLowerDimensional;
-      res.margin_upper = 0;
-      return res;
-    }
-    const long budget = options.max_facets > 0 ? options.max_facets : (1L << 20);
-    engine_.init_simplex(engine_.pivots(), tol, budget);
-    const Real thr = static_cast<Real>(options.threshold);
-    const Real rel_acc = static_cast<Real>(options.relative_accuracy);
-    upper_ = std::numeric_limits<Real>::infinity();
-    for (int i = 0; i < d; ++i) upper_n_[i] = 0;
-    Real stuck = std::numeric_limits<Real>::infinity();  // min lower bound of set-aside facets
-    OriginQueryStop stop = OriginQueryStop::kStalled;
-    bool confirmed = false;
-    Real lower = -std::numeric_limits<Real>::infinity();
-    Real confirmed_value = 0;
-    while (true) {
-      Real next = 0;
-      const int f = engine_.nearest(&next);
-      if (f < 0) break;  // every facet set aside
-      const Real bf = engine_.facet(f).b;
-      engine_.take(f);
-      ++res.iterations;
-      int best = 0;
-      const Real s = support(engine_.facet(f).n, &best);
-      set_upper(s, engine_.facet(f).n);
-      if (options.early_exit) {
-        const Real lo = std::min(stuck, bf);
-        if (lo > 0 && lo > thr) {
-          lower = lo;
-          stop = OriginQueryStop::kEarlyExit;
-          break;
-        }
-        if (upper_ <= thr) {
-          lower = std::min(stuck, bf);
-          stop = OriginQueryStop::kEarlyExit;
-          break;
-        }
-      }
-      bool confirm = s <= bf + tol;
-      Real lower_f = bf;
-      int insert_point = confirm ? -1 : best;
-      if (!confirm && engine_.used(best)) {
-        // The support point is already a vertex: f's double-precision plane is off (sliver
-        // facet) or P is not convex there. Recompute the plane in long double.
-        const Refined r = refine(f, tol);
-        set_upper(r.support, r.n);
-        lower_f = std::max(bf, r.lower);
-        confirm = r.support <= r.lower + tol;
-        insert_point = confirm ? -1 : r.best_unused;
-        if (insert_point >= 0 && !(engine_.distance(f, engine_.point(insert_point)) > tol))
-          insert_point = -1;  // the double plane must see the point for the insertion
-      }
-      if (confirm) {
-        const Refined r = refine(f, tol);
-        set_upper(r.support, r.n);
-        lower_f = std::max(lower_f, r.lower);
-        lower = std::min({stuck, lower_f, next});
-        confirmed = true;
-        confirmed_value = r.support;
-        for (int i = 0; i < d; ++i) confirmed_n_[i] = r.n[i];
-        stop = OriginQueryStop::kConverged;
-        break;
-      }
-      if (insert_point < 0) {
-        stuck = std::min(stuck, lower_f);  // set f aside; its bound stays in `lower`
-        continue;
-      }
-      const detail::OqInsert ins = engine_.insert(insert_point, f);
-      if (ins == detail::OqInsert::kOk) {
-        ++res.num_inserted;
-      } else if (ins == detail::OqInsert::kBudget) {
-        lower = std::min({stuck, bf, next});
-        stop = OriginQueryStop::kBudget;
-        break;
-      } else {
-        stuck = std::min(stuck, lower_f);
-      }
-    }
-    if (stop == OriginQueryStop::kStalled) lower = stuck;  // heap exhausted
-    res.stop = stop;
-    res.num_simplices = engine_.num_alive();
-    res.num_facets_created = engine_.created();
-    const bool inside_partial = lower > 0;
-    res.margin_lower =
-        inside_partial ? static_cast<Scalar>(lower) : -std::numeric_limits<Scalar>::infinity();
-    res.margin_upper = static_cast<Scalar>(upper_);
-    for (int i = 0; i < d; ++i) res.normal(i) = static_cast<Scalar>(upper_n_[i]);
-    if (stop == OriginQueryStop::kEarlyExit) {
-      res.early_exit = true;
-      if (inside_partial) {
-        res.status = lower > tol ? OriginStatus::kInside : OriginStatus::kBoundary;
-      } else {
-        res.status = upper_ < -tol   ? OriginStatus::kOutside
-                     : upper_ <= tol ? OriginStatus::kBoundary
-                                     : OriginStatus::kUndecided;  // margin <= threshold only
-      }
-      return res;
-    }
-    if (inside_partial) {
-      const Real acc = std::max(tol, rel_acc * std::abs(upper_));
-      res.exact = upper_ - lower <= acc;
-      if (res.exact || lower > tol) {
-        res.status = lower > tol ? OriginStatus::kInside : OriginStatus::kBoundary;
-      } else {
-        res.status = upper_ <= tol ? OriginStatus::kBoundary : OriginStatus::kUndecided;
-      }
-      return res;
-    }
-    // The origin is not inside the partial hull (its bound is unknown).
-    if (confirmed) {
-      // The confirmed facet supports every point: a facet of the hull, offset confirmed_value.
-      res.margin_upper = static_cast<Scalar>(confirmed_value);
-      for (int i = 0; i < d; ++i) res.normal(i) = static_cast<Scalar>(confirmed_n_[i]);
-      if (confirmed_value < -tol) {
-        res.status = OriginStatus::kOutside;
-      } else {
-        res.status = OriginStatus::kBoundary;
-        if (lower > -tol) {
-          const Real lo = std::min(lower, confirmed_value);
-          res.margin_lower = static_cast<Scalar>(lo);
-          res.exact = confirmed_value - lo <= std::max(tol, rel_acc * std::abs(confirmed_value));
-        }
-      }
-      return res;
-    }
-    // Stopped without a confirmed facet: a support value below 0 still separates the origin.
-    res.status = upper_ < -tol ? OriginStatus::kOutside : OriginStatus::kUndecided;
-    return res;
-  }
+  OriginQueryResult<Scalar> solve(const OriginQueryOptions<Scalar>& options);
 
   Engine engine_;
   Real upper_ = 0;
   Real upper_n_[kMax] = {};
   Real confirmed_n_[kMax] = {};
 };
+
+// Out of the class body on purpose (see QualityEvaluator in quality/ferrari_canny.hpp): an
+// `extern template class OriginQueryWorkspace<double, 6>;` then keeps the engine out of the
+// translation units that only call query() or origin_query().
+template <typename Scalar, int Dim>
+OriginQueryWorkspace<Scalar, Dim>::OriginQueryWorkspace() = default;
+template <typename Scalar, int Dim>
+OriginQueryWorkspace<Scalar, Dim>::~OriginQueryWorkspace() = default;
+
+template <typename Scalar, int Dim>
+OriginQueryResult<Scalar> OriginQueryWorkspace<Scalar, Dim>::solve(
+    const OriginQueryOptions<Scalar>& options) {
+  OriginQueryResult<Scalar> res;
+  const int d = engine_.dim();
+  const int n = engine_.num_points();
+  res.normal.setZero(d);
+  if (n == 0) return res;
+  const Real tol = detail::hull_distance_tolerance(static_cast<Real>(options.absolute_tolerance),
+                                                   static_cast<Real>(options.relative_tolerance),
+                                                   engine_.radius(), engine_.max_abs(), d);
+  res.tolerance = static_cast<Scalar>(tol);
+  const int rank = engine_.compute_rank(tol);
+  res.affine_rank = rank;
+  if (rank < d) {
+    res.status = OriginStatus::kLowerDimensional;
+    res.margin_upper = 0;
+    return res;
+  }
+  const long budget = options.max_facets > 0 ? options.max_facets : (1L << 20);
+  engine_.init_simplex(engine_.pivots(), tol, budget);
+  const Real thr = static_cast<Real>(options.threshold);
+  const Real rel_acc = static_cast<Real>(options.relative_accuracy);
+  upper_ = std::numeric_limits<Real>::infinity();
+  for (int i = 0; i < d; ++i) upper_n_[i] = 0;
+  Real stuck = std::numeric_limits<Real>::infinity();  // min lower bound of set-aside facets
+  OriginQueryStop stop = OriginQueryStop::kStalled;
+  bool confirmed = false;
+  Real lower = -std::numeric_limits<Real>::infinity();
+  Real confirmed_value = 0;
+  while (true) {
+    Real next = 0;
+    const int f = engine_.nearest(&next);
+    if (f < 0) break;  // every facet set aside
+    const Real bf = engine_.facet(f).b;
+    engine_.take(f);
+    ++res.iterations;
+    int best = 0;
+    const Real s = support(engine_.facet(f).n, &best);
+    set_upper(s, engine_.facet(f).n);
+    if (options.early_exit) {
+      const Real lo = std::min(stuck, bf);
+      if (lo > 0 && lo > thr) {
+        lower = lo;
+        stop = OriginQueryStop::kEarlyExit;
+        break;
+      }
+      if (upper_ <= thr) {
+        lower = std::min(stuck, bf);
+        stop = OriginQueryStop::kEarlyExit;
+        break;
+      }
+    }
+    bool confirm = s <= bf + tol;
+    Real lower_f = bf;
+    int insert_point = confirm ? -1 : best;
+    if (!confirm && engine_.used(best)) {
+      // The support point is already a vertex: f's double-precision plane is off (sliver
+      // facet) or P is not convex there. Recompute the plane in long double.
+      const Refined r = refine(f, tol);
+      set_upper(r.support, r.n);
+      lower_f = std::max(bf, r.lower);
+      confirm = r.support <= r.lower + tol;
+      insert_point = confirm ? -1 : r.best_unused;
+      if (insert_point >= 0 && !(engine_.distance(f, engine_.point(insert_point)) > tol))
+        insert_point = -1;  // the double plane must see the point for the insertion
+    }
+    if (confirm) {
+      const Refined r = refine(f, tol);
+      set_upper(r.support, r.n);
+      lower_f = std::max(lower_f, r.lower);
+      lower = std::min({stuck, lower_f, next});
+      confirmed = true;
+      confirmed_value = r.support;
+      for (int i = 0; i < d; ++i) confirmed_n_[i] = r.n[i];
+      stop = OriginQueryStop::kConverged;
+      break;
+    }
+    if (insert_point < 0) {
+      stuck = std::min(stuck, lower_f);  // set f aside; its bound stays in `lower`
+      continue;
+    }
+    const detail::OqInsert ins = engine_.insert(insert_point, f);
+    if (ins == detail::OqInsert::kOk) {
+      ++res.num_inserted;
+    } else if (ins == detail::OqInsert::kBudget) {
+      lower = std::min({stuck, bf, next});
+      stop = OriginQueryStop::kBudget;
+      break;
+    } else {
+      stuck = std::min(stuck, lower_f);
+    }
+  }
+  if (stop == OriginQueryStop::kStalled) lower = stuck;  // heap exhausted
+  res.stop = stop;
+  res.num_simplices = engine_.num_alive();
+  res.num_facets_created = engine_.created();
+  const bool inside_partial = lower > 0;
+  res.margin_lower =
+      inside_partial ? static_cast<Scalar>(lower) : -std::numeric_limits<Scalar>::infinity();
+  res.margin_upper = static_cast<Scalar>(upper_);
+  for (int i = 0; i < d; ++i) res.normal(i) = static_cast<Scalar>(upper_n_[i]);
+  if (stop == OriginQueryStop::kEarlyExit) {
+    res.early_exit = true;
+    if (inside_partial) {
+      res.status = lower > tol ? OriginStatus::kInside : OriginStatus::kBoundary;
+    } else {
+      res.status = upper_ < -tol   ? OriginStatus::kOutside
+                   : upper_ <= tol ? OriginStatus::kBoundary
+                                   : OriginStatus::kUndecided;  // margin <= threshold only
+    }
+    return res;
+  }
+  if (inside_partial) {
+    const Real acc = std::max(tol, rel_acc * std::abs(upper_));
+    res.exact = upper_ - lower <= acc;
+    if (res.exact || lower > tol) {
+      res.status = lower > tol ? OriginStatus::kInside : OriginStatus::kBoundary;
+    } else {
+      res.status = upper_ <= tol ? OriginStatus::kBoundary : OriginStatus::kUndecided;
+    }
+    return res;
+  }
+  // The origin is not inside the partial hull (its bound is unknown).
+  if (confirmed) {
+    // The confirmed facet supports every point: a facet of the hull, offset confirmed_value.
+    res.margin_upper = static_cast<Scalar>(confirmed_value);
+    for (int i = 0; i < d; ++i) res.normal(i) = static_cast<Scalar>(confirmed_n_[i]);
+    if (confirmed_value < -tol) {
+      res.status = OriginStatus::kOutside;
+    } else {
+      res.status = OriginStatus::kBoundary;
+      if (lower > -tol) {
+        const Real lo = std::min(lower, confirmed_value);
+        res.margin_lower = static_cast<Scalar>(lo);
+        res.exact = confirmed_value - lo <= std::max(tol, rel_acc * std::abs(confirmed_value));
+      }
+    }
+    return res;
+  }
+  // Stopped without a confirmed facet: a support value below 0 still separates the origin.
+  res.status = upper_ < -tol ? OriginStatus::kOutside : OriginStatus::kUndecided;
+  return res;
+}
 
 /// Classifies the origin against conv(points) (Dim × N, one point per column) and bounds or
 /// computes the signed margin ε = min_f b_f of the full hull without building all of it.

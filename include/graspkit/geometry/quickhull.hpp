@@ -164,6 +164,13 @@ class QuickhullWorkspace {
  public:
   using Hull = ConvexHull<Scalar, Dim>;
 
+  QuickhullWorkspace();
+  ~QuickhullWorkspace();
+  QuickhullWorkspace(const QuickhullWorkspace&) = delete;
+  QuickhullWorkspace& operator=(const QuickhullWorkspace&) = delete;
+  QuickhullWorkspace(QuickhullWorkspace&&) = default;
+  QuickhullWorkspace& operator=(QuickhullWorkspace&&) = default;
+
   /// Computes the hull of `points` (Dim × N, one point per column).
   /// @return the hull, owned by the workspace and valid until the next compute().
   /// @throws std::invalid_argument if points.rows() != Dim (or is outside 1..8 for
@@ -230,76 +237,7 @@ class QuickhullWorkspace {
   }
 
   /// Runs on the loaded engine; forced_tol > 0 overrides the options' tolerance.
-  void run(const QuickhullOptions<Scalar>& options, Real forced_tol) {
-    const int d = engine_.dim();
-    const int n = engine_.num_points();
-    skipped_ = 0;
-    if (n == 0) {
-      reset_hull(HullStatus::kEmpty, d, -1, 0);
-      return;
-    }
-    Real maxabs = 0, radius = 0;
-    engine_.extent(&maxabs, &radius);
-    Real tol = forced_tol;
-    if (!(tol > 0)) {
-      if (options.absolute_tolerance > 0) {
-        tol = static_cast<Real>(options.absolute_tolerance);
-      } else {
-        tol = static_cast<Real>(options.relative_tolerance) * radius +
-              8 * d * std::numeric_limits<Real>::epsilon() * maxabs;
-      }
-    }
-    if constexpr (Dim == 1 || Dim == Eigen::Dynamic) {
-      if (d == 1) {
-        run_1d(tol);
-        return;
-      }
-    }
-    const int rank = engine_.compute_rank(tol);
-    if (rank == d) {
-      reset_hull(HullStatus::kOk, d, d, tol);
-      skipped_ = engine_.build(tol);
-      extract(options, tol);
-      return;
-    }
-    const HullStatus status = n < d + 1 ? HullStatus::kTooFewPoints : HullStatus::kLowerDimensional;
-    reset_hull(status, d, rank, tol);
-    const int* piv = engine_.pivots();
-    const Real* basis = engine_.basis();
-    const Real* x0 = engine_.point(piv[0]);
-    for (int i = 0; i < d; ++i) hull_.origin_(i) = static_cast<Scalar>(x0[i]);
-    for (int k = 0; k < rank; ++k)
-      for (int i = 0; i < d; ++i) hull_.basis_(i, k) = static_cast<Scalar>(basis[k * d + i]);
-    if (rank == 0 || !options.compute_subspace_hull) {
-      hull_.subspace_.reset();
-      if (rank == 0) {
-        hull_.vertices_.push_back(piv[0]);
-      } else {
-        for (int k = 0; k <= rank; ++k) hull_.vertices_.push_back(piv[k]);
-        std::sort(hull_.vertices_.begin(), hull_.vertices_.end());
-      }
-      return;
-    }
-    if (!sub_) sub_ = std::make_unique<QuickhullWorkspace<Scalar, Eigen::Dynamic>>();
-    auto& se = sub_->engine_;
-    se.load_raw(rank, n);
-    Real* y = se.raw_points();
-    for (int j = 0; j < n; ++j) {
-      const Real* x = engine_.point(j);
-      for (int k = 0; k < rank; ++k) {
-        const Real* e = basis + k * d;
-        Real s = 0;
-        for (int i = 0; i < d; ++i) s += e[i] * (x[i] - x0[i]);
-        y[static_cast<std::size_t>(j) * rank + k] = s;
-      }
-    }
-    sub_->run(options, tol);
-    skipped_ = sub_->skipped_;
-    if (!hull_.subspace_ || hull_.subspace_.use_count() > 1)
-      hull_.subspace_ = std::make_shared<ConvexHull<Scalar, Eigen::Dynamic>>();
-    *hull_.subspace_ = sub_->hull_;
-    hull_.vertices_ = sub_->hull_.vertices_;
-  }
+  void run(const QuickhullOptions<Scalar>& options, Real forced_tol);
 
   void run_1d(Real tol) {
     if constexpr (Dim != 1 && Dim != Eigen::Dynamic) {
@@ -902,6 +840,87 @@ class QuickhullWorkspace {
   std::vector<int> bad_;              // groups to split in this pass
   std::vector<signed char> orient_;
 };
+
+// Out of the class body on purpose (see QualityEvaluator in quality/ferrari_canny.hpp): an
+// `extern template class QuickhullWorkspace<double, 6>;` then keeps the whole engine out of
+// the translation units that only call compute() or quickhull().
+template <typename Scalar, int Dim>
+QuickhullWorkspace<Scalar, Dim>::QuickhullWorkspace() = default;
+template <typename Scalar, int Dim>
+QuickhullWorkspace<Scalar, Dim>::~QuickhullWorkspace() = default;
+
+template <typename Scalar, int Dim>
+void QuickhullWorkspace<Scalar, Dim>::run(const QuickhullOptions<Scalar>& options,
+                                          Real forced_tol) {
+  const int d = engine_.dim();
+  const int n = engine_.num_points();
+  skipped_ = 0;
+  if (n == 0) {
+    reset_hull(HullStatus::kEmpty, d, -1, 0);
+    return;
+  }
+  Real maxabs = 0, radius = 0;
+  engine_.extent(&maxabs, &radius);
+  Real tol = forced_tol;
+  if (!(tol > 0)) {
+    if (options.absolute_tolerance > 0) {
+      tol = static_cast<Real>(options.absolute_tolerance);
+    } else {
+      tol = static_cast<Real>(options.relative_tolerance) * radius +
+            8 * d * std::numeric_limits<Real>::epsilon() * maxabs;
+    }
+  }
+  if constexpr (Dim == 1 || Dim == Eigen::Dynamic) {
+    if (d == 1) {
+      run_1d(tol);
+      return;
+    }
+  }
+  const int rank = engine_.compute_rank(tol);
+  if (rank == d) {
+    reset_hull(HullStatus::kOk, d, d, tol);
+    skipped_ = engine_.build(tol);
+    extract(options, tol);
+    return;
+  }
+  const HullStatus status = n < d + 1 ? HullStatus::kTooFewPoints : HullStatus::kLowerDimensional;
+  reset_hull(status, d, rank, tol);
+  const int* piv = engine_.pivots();
+  const Real* basis = engine_.basis();
+  const Real* x0 = engine_.point(piv[0]);
+  for (int i = 0; i < d; ++i) hull_.origin_(i) = static_cast<Scalar>(x0[i]);
+  for (int k = 0; k < rank; ++k)
+    for (int i = 0; i < d; ++i) hull_.basis_(i, k) = static_cast<Scalar>(basis[k * d + i]);
+  if (rank == 0 || !options.compute_subspace_hull) {
+    hull_.subspace_.reset();
+    if (rank == 0) {
+      hull_.vertices_.push_back(piv[0]);
+    } else {
+      for (int k = 0; k <= rank; ++k) hull_.vertices_.push_back(piv[k]);
+      std::sort(hull_.vertices_.begin(), hull_.vertices_.end());
+    }
+    return;
+  }
+  if (!sub_) sub_ = std::make_unique<QuickhullWorkspace<Scalar, Eigen::Dynamic>>();
+  auto& se = sub_->engine_;
+  se.load_raw(rank, n);
+  Real* y = se.raw_points();
+  for (int j = 0; j < n; ++j) {
+    const Real* x = engine_.point(j);
+    for (int k = 0; k < rank; ++k) {
+      const Real* e = basis + k * d;
+      Real s = 0;
+      for (int i = 0; i < d; ++i) s += e[i] * (x[i] - x0[i]);
+      y[static_cast<std::size_t>(j) * rank + k] = s;
+    }
+  }
+  sub_->run(options, tol);
+  skipped_ = sub_->skipped_;
+  if (!hull_.subspace_ || hull_.subspace_.use_count() > 1)
+    hull_.subspace_ = std::make_shared<ConvexHull<Scalar, Eigen::Dynamic>>();
+  *hull_.subspace_ = sub_->hull_;
+  hull_.vertices_ = sub_->hull_.vertices_;
+}
 
 template <typename Scalar, int Dim, typename Derived>
 ConvexHull<Scalar, Dim> quickhull(const Eigen::MatrixBase<Derived>& points,

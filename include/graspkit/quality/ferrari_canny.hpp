@@ -130,115 +130,16 @@ class QualityEvaluator {
  public:
   using Mat = Eigen::Matrix<double, Dim, Eigen::Dynamic>;
 
+  QualityEvaluator();
+  ~QualityEvaluator();
+  QualityEvaluator(const QualityEvaluator&) = default;
+  QualityEvaluator(QualityEvaluator&&) = default;
+  QualityEvaluator& operator=(const QualityEvaluator&) = default;
+  QualityEvaluator& operator=(QualityEvaluator&&) = default;
+
+  /// Classifies the origin against conv(W) and measures ε (see ferrari_canny).
   FerrariCannyResult<double> evaluate(const Mat& W, double relative_tolerance,
-                                      QualityAlgorithm algorithm, bool verdict_only) {
-    FerrariCannyResult<double> r;
-    const Eigen::Index d = W.rows();
-    const Eigen::Index n = W.cols();
-    const double scale = std::sqrt(W.colwise().squaredNorm().maxCoeff());
-    const double tol = relative_tolerance * scale;
-    r.tolerance = tol;
-    const bool full = algorithm == QualityAlgorithm::kFullHull;
-    r.algorithm = full ? QualityAlgorithm::kFullHull : QualityAlgorithm::kExpansion;
-    if (n <= d) {
-      r.status = QualityStatus::kTooFewWrenches;
-      r.affine_rank = affine_rank<Dim>(W, tol);
-      set_outside_distance(W, r);
-      r.signed_margin = -r.distance_outside;
-      return r;
-    }
-    // Fast path (kAuto, kExpansion): the expanding-polytope origin query (Zheng 2013). It always
-    // terminates; when it cannot prove its answer (stalled on near-degenerate input, budget) the
-    // full hull below decides, checked against the query's bounds.
-    OriginQueryResult<double> q;
-    bool have_query = false;
-    if (!full) {
-      OriginQueryOptions<double> oq;
-      oq.relative_accuracy = kQueryAccuracy;
-      if (verdict_only) {
-        oq.early_exit = true;
-        oq.threshold = tol;
-      }
-      q = origin_query_.query(W, oq);
-      have_query = q.status != OriginStatus::kLowerDimensional;
-      if (have_query && q.margin_lower > tol && (verdict_only || q.exact)) {
-        // A ball of radius ε > t inside conv(W): every singular value of the centred W exceeds
-        // t, so the rank test cannot fail (see QualityOptions) and is skipped.
-        r.status = QualityStatus::kForceClosure;
-        r.force_closure = true;
-        r.epsilon = verdict_only ? q.margin_lower : q.margin_upper;  // verdict: a lower bound
-        r.signed_margin = r.epsilon;
-        r.affine_rank = static_cast<int>(d);
-        return r;
-      }
-      if (verdict_only && have_query && q.margin_upper <= tol) {
-        // Not force closure: ε ≤ h(u) ≤ t for the query's direction u.
-        r.status = q.margin_upper < -tol ? QualityStatus::kOriginOutside
-                                         : QualityStatus::kOriginOnBoundary;
-        r.signed_margin = q.margin_upper;
-        r.affine_rank = static_cast<int>(d);
-        return r;
-      }
-    }
-    r.affine_rank = affine_rank<Dim>(W, tol);
-    if (r.affine_rank < d) {
-      r.status = QualityStatus::kLowerDimensional;
-      set_outside_distance(W, r);
-      r.signed_margin = -r.distance_outside;
-      return r;
-    }
-    if (!full) {
-      // Wolfe's minimum-norm point decides "outside" without any hull.
-      r.distance_outside = min_norm_point(W).distance;
-      if (r.distance_outside > tol) {
-        r.status = QualityStatus::kOriginOutside;
-        r.signed_margin = -r.distance_outside;
-        return r;
-      }
-      if (have_query && q.exact && q.margin_upper <= tol) {
-        // The min-norm distance is ≤ t and the exact margin ≤ t: on the boundary.
-        r.status = QualityStatus::kOriginOnBoundary;
-        r.signed_margin = std::max(q.margin(), -tol);
-        return r;
-      }
-    }
-    // Full hull: ε = min facet offset.
-    const auto& hull = workspace_.compute(W);
-    if (hull.status() != HullStatus::kOk) {
-      r.status = QualityStatus::kLowerDimensional;
-      r.affine_rank = std::min(r.affine_rank, hull.affine_rank());
-      if (full) set_outside_distance(W, r);
-      r.signed_margin = -r.distance_outside;
-      return r;
-    }
-    r.num_facets = hull.num_facets();
-    r.algorithm = QualityAlgorithm::kFullHull;
-    double margin = hull.min_offset();
-    if (have_query && q.margin_lower > tol &&
-        !(margin >= q.margin_lower && margin <= q.margin_upper)) {
-      // The query proved the origin inside with ε ∈ [margin_lower, margin_upper] (bounds that
-      // hold whatever the accuracy of its facet planes, see origin_query.hpp): a hull value
-      // outside that interval is a hull failure on near-degenerate input (known hull bug B5).
-      // The query's estimate (a support value, the upper bound) replaces it.
-      margin = q.margin_upper;
-      r.algorithm = QualityAlgorithm::kExpansion;
-    }
-    r.signed_margin = margin;
-    if (margin > tol) {
-      r.status = QualityStatus::kForceClosure;
-      r.force_closure = true;
-      r.epsilon = margin;
-      r.distance_outside = 0;
-      return r;
-    }
-    r.status = margin >= -tol ? QualityStatus::kOriginOnBoundary : QualityStatus::kOriginOutside;
-    if (full) set_outside_distance(W, r);
-    if (r.status == QualityStatus::kOriginOutside && r.distance_outside <= tol) {
-      // Min-norm point says the origin is within tolerance: trust the exact distance.
-      r.status = QualityStatus::kOriginOnBoundary;
-    }
-    return r;
-  }
+                                      QualityAlgorithm algorithm, bool verdict_only);
 
  private:
   static void set_outside_distance(const Mat& W, FerrariCannyResult<double>& r) {
@@ -248,6 +149,127 @@ class QualityEvaluator {
   QuickhullWorkspace<double, Dim> workspace_;
   OriginQueryWorkspace<double, Dim> origin_query_;
 };
+
+// Out of the class body on purpose: member functions defined in the class are inline, and an
+// `extern template class QualityEvaluator<6>;` in a user's (or the tests') translation unit
+// does not stop the compiler from instantiating inline members for inlining. Defined here,
+// they are compiled only where they are instantiated implicitly or explicitly.
+template <int Dim>
+QualityEvaluator<Dim>::QualityEvaluator() = default;
+template <int Dim>
+QualityEvaluator<Dim>::~QualityEvaluator() = default;
+
+template <int Dim>
+FerrariCannyResult<double> QualityEvaluator<Dim>::evaluate(const Mat& W, double relative_tolerance,
+                                                           QualityAlgorithm algorithm,
+                                                           bool verdict_only) {
+  FerrariCannyResult<double> r;
+  const Eigen::Index d = W.rows();
+  const Eigen::Index n = W.cols();
+  const double scale = std::sqrt(W.colwise().squaredNorm().maxCoeff());
+  const double tol = relative_tolerance * scale;
+  r.tolerance = tol;
+  const bool full = algorithm == QualityAlgorithm::kFullHull;
+  r.algorithm = full ? QualityAlgorithm::kFullHull : QualityAlgorithm::kExpansion;
+  if (n <= d) {
+    r.status = QualityStatus::kTooFewWrenches;
+    r.affine_rank = affine_rank<Dim>(W, tol);
+    set_outside_distance(W, r);
+    r.signed_margin = -r.distance_outside;
+    return r;
+  }
+  // Fast path (kAuto, kExpansion): the expanding-polytope origin query (Zheng 2013). It always
+  // terminates; when it cannot prove its answer (stalled on near-degenerate input, budget) the
+  // full hull below decides, checked against the query's bounds.
+  OriginQueryResult<double> q;
+  bool have_query = false;
+  if (!full) {
+    OriginQueryOptions<double> oq;
+    oq.relative_accuracy = kQueryAccuracy;
+    if (verdict_only) {
+      oq.early_exit = true;
+      oq.threshold = tol;
+    }
+    q = origin_query_.query(W, oq);
+    have_query = q.status != OriginStatus::kLowerDimensional;
+    if (have_query && q.margin_lower > tol && (verdict_only || q.exact)) {
+      // A ball of radius ε > t inside conv(W): every singular value of the centred W exceeds
+      // t, so the rank test cannot fail (see QualityOptions) and is skipped.
+      r.status = QualityStatus::kForceClosure;
+      r.force_closure = true;
+      r.epsilon = verdict_only ? q.margin_lower : q.margin_upper;  // verdict: a lower bound
+      r.signed_margin = r.epsilon;
+      r.affine_rank = static_cast<int>(d);
+      return r;
+    }
+    if (verdict_only && have_query && q.margin_upper <= tol) {
+      // Not force closure: ε ≤ h(u) ≤ t for the query's direction u.
+      r.status =
+          q.margin_upper < -tol ? QualityStatus::kOriginOutside : QualityStatus::kOriginOnBoundary;
+      r.signed_margin = q.margin_upper;
+      r.affine_rank = static_cast<int>(d);
+      return r;
+    }
+  }
+  r.affine_rank = affine_rank<Dim>(W, tol);
+  if (r.affine_rank < d) {
+    r.status = QualityStatus::kLowerDimensional;
+    set_outside_distance(W, r);
+    r.signed_margin = -r.distance_outside;
+    return r;
+  }
+  if (!full) {
+    // Wolfe's minimum-norm point decides "outside" without any hull.
+    r.distance_outside = min_norm_point(W).distance;
+    if (r.distance_outside > tol) {
+      r.status = QualityStatus::kOriginOutside;
+      r.signed_margin = -r.distance_outside;
+      return r;
+    }
+    if (have_query && q.exact && q.margin_upper <= tol) {
+      // The min-norm distance is ≤ t and the exact margin ≤ t: on the boundary.
+      r.status = QualityStatus::kOriginOnBoundary;
+      r.signed_margin = std::max(q.margin(), -tol);
+      return r;
+    }
+  }
+  // Full hull: ε = min facet offset.
+  const auto& hull = workspace_.compute(W);
+  if (hull.status() != HullStatus::kOk) {
+    r.status = QualityStatus::kLowerDimensional;
+    r.affine_rank = std::min(r.affine_rank, hull.affine_rank());
+    if (full) set_outside_distance(W, r);
+    r.signed_margin = -r.distance_outside;
+    return r;
+  }
+  r.num_facets = hull.num_facets();
+  r.algorithm = QualityAlgorithm::kFullHull;
+  double margin = hull.min_offset();
+  if (have_query && q.margin_lower > tol &&
+      !(margin >= q.margin_lower && margin <= q.margin_upper)) {
+    // The query proved the origin inside with ε ∈ [margin_lower, margin_upper] (bounds that
+    // hold whatever the accuracy of its facet planes, see origin_query.hpp): a hull value
+    // outside that interval is a hull failure on near-degenerate input (known hull bug B5).
+    // The query's estimate (a support value, the upper bound) replaces it.
+    margin = q.margin_upper;
+    r.algorithm = QualityAlgorithm::kExpansion;
+  }
+  r.signed_margin = margin;
+  if (margin > tol) {
+    r.status = QualityStatus::kForceClosure;
+    r.force_closure = true;
+    r.epsilon = margin;
+    r.distance_outside = 0;
+    return r;
+  }
+  r.status = margin >= -tol ? QualityStatus::kOriginOnBoundary : QualityStatus::kOriginOutside;
+  if (full) set_outside_distance(W, r);
+  if (r.status == QualityStatus::kOriginOutside && r.distance_outside <= tol) {
+    // Min-norm point says the origin is within tolerance: trust the exact distance.
+    r.status = QualityStatus::kOriginOnBoundary;
+  }
+  return r;
+}
 
 template <typename Scalar>
 FerrariCannyResult<Scalar> cast_result(const FerrariCannyResult<double>& r) {

@@ -71,29 +71,13 @@ void affine_min_norm(const Eigen::MatrixBase<Derived>& P, const std::vector<int>
   v[0] = Scalar(1) - sum;
 }
 
-}  // namespace detail
-
-/// Minimum-norm point of the convex hull of the columns of `points` — Wolfe's algorithm
-/// (P. Wolfe, "Finding the nearest point in a polytope", Math. Programming 11, 1976).
-///
-/// An active-set method: it keeps a "corral" S of affinely independent points whose affine
-/// minimum-norm point lies in their relative interior; a major cycle adds the point minimising
-/// `xᵀp_j`, minor cycles drop points whose weights would turn negative. Every affine sub-problem
-/// is solved by column-pivoting QR on point differences (no normal equations), which keeps it
-/// accurate on the near-degenerate 6-D wrench sets of grasps. Terminates in finitely many steps;
-/// a strict decrease test and an iteration limit guard against round-off cycling.
-///
-/// @param points Dim × N matrix, one point per column (any Dim ≥ 1, fixed or Eigen::Dynamic).
-/// @return the nearest point, its norm, its corral and weights.
-/// @throws std::invalid_argument if `points` has no column, or a non-finite entry.
-/// @throws std::invalid_argument if an option is negative or NaN.
-/// Thread-safe (no shared state); allocates O(N + Dim²).
-template <typename Derived>
-[[nodiscard]] MinNormPointResult<typename Derived::Scalar, Derived::RowsAtCompileTime>
-min_norm_point(const Eigen::MatrixBase<Derived>& points,
-               const MinNormPointOptions<typename Derived::Scalar>& options = {}) {
-  using Scalar = typename Derived::Scalar;
-  constexpr int Dim = Derived::RowsAtCompileTime;
+/// min_norm_point() on a plain matrix: every input shape of one (Scalar, Dim) shares this
+/// function (it is not inline, so an `extern template` declaration of it keeps it out of a
+/// translation unit; see docs/performance.md, "Test suite time").
+template <typename Scalar, int Dim>
+MinNormPointResult<Scalar, Dim> min_norm_point_impl(
+    const Eigen::Matrix<Scalar, Dim, Eigen::Dynamic>& points,
+    const MinNormPointOptions<Scalar>& options) {
   using Vec = Eigen::Matrix<Scalar, Dim, 1>;
   static constexpr const char* kFn = "graspkit::min_norm_point";
   detail::require(points.cols() > 0, kFn, "points is empty (0 columns)");
@@ -106,7 +90,7 @@ min_norm_point(const Eigen::MatrixBase<Derived>& points,
 
   const Eigen::Index d = points.rows();
   const Eigen::Index n = points.cols();
-  const auto& P = points.derived();
+  const auto& P = points;
   const int max_iter =
       options.max_iterations > 0 ? options.max_iterations : static_cast<int>(50 * (n + d) + 100);
 
@@ -229,6 +213,32 @@ min_norm_point(const Eigen::MatrixBase<Derived>& points,
   res.iterations = it;
   res.converged = converged;
   return res;
+}
+
+}  // namespace detail
+
+/// Minimum-norm point of the convex hull of the columns of `points` — Wolfe's algorithm
+/// (P. Wolfe, "Finding the nearest point in a polytope", Math. Programming 11, 1976).
+///
+/// An active-set method: it keeps a "corral" S of affinely independent points whose affine
+/// minimum-norm point lies in their relative interior; a major cycle adds the point minimising
+/// `xᵀp_j`, minor cycles drop points whose weights would turn negative. Every affine sub-problem
+/// is solved by column-pivoting QR on point differences (no normal equations), which keeps it
+/// accurate on the near-degenerate 6-D wrench sets of grasps. Terminates in finitely many steps;
+/// a strict decrease test and an iteration limit guard against round-off cycling.
+///
+/// @param points Dim × N matrix, one point per column (any Dim ≥ 1, fixed or Eigen::Dynamic).
+/// @return the nearest point, its norm, its corral and weights.
+/// @throws std::invalid_argument if `points` has no column, or a non-finite entry.
+/// @throws std::invalid_argument if an option is negative or NaN.
+/// Thread-safe (no shared state); allocates O(N + Dim²).
+template <typename Derived>
+[[nodiscard]] MinNormPointResult<typename Derived::Scalar, Derived::RowsAtCompileTime>
+min_norm_point(const Eigen::MatrixBase<Derived>& points,
+               const MinNormPointOptions<typename Derived::Scalar>& options = {}) {
+  // A plain Dim × N matrix binds directly; any other expression is evaluated into one.
+  return detail::min_norm_point_impl<typename Derived::Scalar, Derived::RowsAtCompileTime>(
+      points.derived(), options);
 }
 
 /// Euclidean distance from `query` to the convex hull of the columns of `points`:

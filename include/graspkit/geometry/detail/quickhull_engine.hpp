@@ -157,15 +157,8 @@ class QuickhullEngine {
   /// (the surface is reflex at it) is re-inserted by add_point_merged(); *changed is set if
   /// either happened (else another round would find the same points).
   int repair(bool act, bool* changed) {
-    const int d = dim();
     int facets = 0;
-    ++stamp_;
-    for (int f = 0; f < facet_capacity(); ++f)
-      if (falive_[f]) {
-        ++facets;
-        const int* v = fverts(f);
-        for (int k = 0; k < d; ++k) vstamp_[v[k]] = stamp_;
-      }
+    int vertex_stamp = stamp_vertices(&facets);
     const bool full = static_cast<double>(n_) * facets <= kRepairBudget;
     retry_.clear();
     if (full)
@@ -180,7 +173,7 @@ class QuickhullEngine {
       const int f0 = farthest_facet(q, &best);
       if (f0 < 0) continue;
       ++outside;
-      if (vstamp_[q] == stamp_) {
+      if (vstamp_[q] == vertex_stamp) {
         retry_[reflex++] = q;
       } else if (act) {
         push_outside(f0, q, best);
@@ -193,9 +186,27 @@ class QuickhullEngine {
         const int q = retry_[i];
         Real best = tol_;
         const int f0 = farthest_facet(q, &best);
-        if (f0 >= 0 && vertex_of_hull(q) && add_point_merged(q, f0)) *changed = true;
+        if (f0 >= 0 && vstamp_[q] == vertex_stamp && add_point_merged(q, f0)) {
+          *changed = true;
+          vertex_stamp = stamp_vertices(&facets);  // the re-insertion changed the vertex set
+        }
       }
     return outside;
+  }
+
+  /// Stamps every vertex of an alive facet in vstamp_ with a fresh stamp (returned) and counts
+  /// the alive facets.
+  int stamp_vertices(int* facets) {
+    const int d = dim();
+    ++stamp_;
+    *facets = 0;
+    for (int f = 0; f < facet_capacity(); ++f)
+      if (falive_[f]) {
+        ++*facets;
+        const int* v = fverts(f);
+        for (int k = 0; k < d; ++k) vstamp_[v[k]] = stamp_;
+      }
+    return stamp_;
   }
 
   /// The alive facet point q is farthest above, if more than *dist (updated); else -1.
@@ -595,12 +606,9 @@ class QuickhullEngine {
       const int* nb = fnbrs(f);
       for (int k = 0; k < d; ++k) {
         const int g = nb[k];
-        if (fstamp_[g] != stamp_) {
-          fstamp_[g] = stamp_;
-          fvd_[g] = distance(g, x);
-          const bool del = fvd_[g] > (expand ? threshold : Real(0));
-          fdel_[g] = del ? 1 : 0;
-          if (del) visible_.push_back(g);
+        if (first_visit(g, x) && fvd_[g] > (expand ? threshold : Real(0))) {
+          fdel_[g] = 1;
+          visible_.push_back(g);
         }
         if (!fdel_[g]) {
           horizon_.push_back(Horizon{f, k, g, fvd_[f], fvd_[g]});
@@ -642,22 +650,20 @@ class QuickhullEngine {
       visible_.push_back(f);
     };
     remove(f0);
-    int star = 0;  // facets incident to p (p re-inserted as a vertex)
-    if (vertex_of_hull(p))
-      for (int f = 0; f < facet_capacity(); ++f)
-        if (falive_[f] && has_vertex(f, p)) {
-          ++star;
-          if (fstamp_[f] != stamp_) remove(f);
-        }
+    int star = 0;  // facets incident to p (p re-inserted as a vertex), all deleted
+    for (int f = 0; f < facet_capacity(); ++f)
+      if (falive_[f] && has_vertex(f, p)) {
+        ++star;
+        if (fstamp_[f] != stamp_) remove(f);
+      }
     for (std::size_t i = 0; i < visible_.size(); ++i) {
       const int* nb = fnbrs(visible_[i]);
       for (int k = 0; k < d; ++k) {
         const int g = nb[k];
-        if (fstamp_[g] == stamp_) continue;
-        fstamp_[g] = stamp_;
-        fvd_[g] = distance(g, x);
-        fdel_[g] = 0;
-        if (fvd_[g] > -tol_) remove(g);
+        if (first_visit(g, x) && fvd_[g] > -tol_) {
+          fdel_[g] = 1;
+          visible_.push_back(g);
+        }
       }
     }
     for (int step = 0;; ++step) {
@@ -666,11 +672,7 @@ class QuickhullEngine {
         const int* nb = fnbrs(f);
         for (int k = 0; k < d; ++k) {
           const int g = nb[k];
-          if (fstamp_[g] != stamp_) {
-            fstamp_[g] = stamp_;
-            fvd_[g] = distance(g, x);
-            fdel_[g] = 0;
-          }
+          first_visit(g, x);
           if (!fdel_[g]) horizon_.push_back(Horizon{f, k, g, fvd_[f], fvd_[g]});
         }
       }
@@ -715,10 +717,14 @@ class QuickhullEngine {
     return false;
   }
 
-  bool vertex_of_hull(int q) const {
-    for (int f = 0; f < facet_capacity(); ++f)
-      if (falive_[f] && has_vertex(f, q)) return true;
-    return false;
+  /// First visit of facet g in the current attempt (stamp_): stamps it, stores the distance of
+  /// x to its plane in fvd_ and marks it kept. False if g was visited already.
+  bool first_visit(int g, const Real* x) {
+    if (fstamp_[g] == stamp_) return false;
+    fstamp_[g] = stamp_;
+    fvd_[g] = distance(g, x);
+    fdel_[g] = 0;
+    return true;
   }
 
   /// Appends to grow_ the kept facets of both new facets at every ridge between new facets that
