@@ -73,14 +73,38 @@ TEST(QuickhullVsQhullGrasp, RandomGraspFloatContainment11) {
   expect_float_hull_contains(g.wrenches, g.description + " #11 (float)");
 }
 
-// Known failure, bug B5 (containment, open; found in session 5): grasp #36 of the stream
-// kSeed + 2 ("box k=7 m=16 mu=0.684629 soft") leaves points 0.185 (~1e4 tol) outside its float
-// hull and num_skipped_points() reports 22 (docs/known_hull_bugs.md). Re-enable when fixed.
-TEST(QuickhullVsQhullGrasp, DISABLED_RandomGraspFloatContainmentSeed8130Grasp36) {
+// Was bug B5 (containment; found in session 5, fixed in session 6): grasp #36 of the stream
+// kSeed + 2 ("box k=7 m=16 mu=0.684629 soft") left points 0.185 (~1e4 tol) outside its float
+// hull, 22 of them reported by num_skipped_points(). Fixed by rebuilding the simplicial hull at
+// the double-precision tolerance when the float-tolerance build skips points
+// (docs/quickhull.md step 4, docs/known_hull_bugs.md).
+TEST(QuickhullVsQhullGrasp, RandomGraspFloatContainmentSeed8130Grasp36) {
   std::mt19937 rng{kSeed + 2};
   for (int i = 0; i < 36; ++i) (void)random_grasp(rng);
   const TestGrasp g = random_grasp(rng);
   expect_float_hull_contains(g.wrenches, g.description + " seed 8130 #36 (float)");
+}
+
+// The same failure in double with a coarse user tolerance (relative 7.6e-6 ... 1e-4, float
+// level): before the fallback 21, 33 and 1 points stayed up to 1.2e4 tol outside.
+TEST(QuickhullVsQhullGrasp, CoarseUserToleranceContainsEveryPointSeed8130Grasp36) {
+  std::mt19937 rng{kSeed + 2};
+  for (int i = 0; i < 36; ++i) (void)random_grasp(rng);
+  const TestGrasp g = random_grasp(rng);
+  const Eigen::MatrixXd w = g.wrenches;
+  const QhullHull q = qhull_hull(w);
+  ASSERT_TRUE(q.ok()) << q.message;
+  for (const double rel : {7.62939453125e-06, 1e-5, 1e-4}) {
+    QuickhullOptions<double> o;
+    o.relative_tolerance = rel;
+    QuickhullWorkspace<double, 6> ws;
+    const auto& hull = ws.compute(w, o);
+    ASSERT_EQ(hull.status(), HullStatus::kOk) << "rel " << rel;
+    EXPECT_EQ(ws.num_skipped_points(), 0) << "rel " << rel;
+    EXPECT_LE(detail::hull_max_excess(hull.normals(), hull.offsets(), w), hull.tolerance())
+        << "rel " << rel;
+    EXPECT_NEAR(hull.min_offset(), q.origin_margin(), hull.tolerance()) << "rel " << rel;
+  }
 }
 
 // Known failure, bug B5 (structure, open): float hulls vs Qhull facet by facet. Several of the

@@ -194,8 +194,9 @@ class QuickhullWorkspace {
 
   /// Number of input points the last compute() left more than tol outside its simplicial hull:
   /// points that no insertion attempt could add, or vertices at which the surface stayed reflex,
-  /// after the bounded repair pass (docs/quickhull.md step 4). 0 on every double test set and on
-  /// the seeded float and float-rounded grasp test sets; > 0 on one known float grasp set
+  /// after the bounded repair pass and, when tol is coarser than the double-precision default,
+  /// the rebuild at that default (docs/quickhull.md step 4). 0 on every test set (double,
+  /// float, float-rounded, coarse user tolerances); no input with a count > 0 is known
   /// (docs/known_hull_bugs.md, B5). Such points may lie outside by more than tol; callers may
   /// re-run with the columns in another order.
   [[nodiscard]] int num_skipped_points() const noexcept { return skipped_; }
@@ -880,6 +881,27 @@ void QuickhullWorkspace<Scalar, Dim>::run(const QuickhullOptions<Scalar>& option
   if (rank == d) {
     reset_hull(HullStatus::kOk, d, d, tol);
     skipped_ = engine_.build(tol);
+    if (skipped_ > 0) {
+      // Fallback (docs/quickhull.md, step 4): with a tolerance far above the double arithmetic
+      // of the engine (float input, or a large user tolerance) an insertion can see a facet as
+      // both visible and coplanar and leave points outside that no repair can add (bug B5).
+      // The simplicial hull is then rebuilt at the double-precision tolerance (the default of
+      // a double hull, initial simplex included), which the engine's arithmetic resolves;
+      // extract() still merges and reports with `tol`. Kept if it leaves fewer points more
+      // than tol outside, else the first build is redone.
+      const Real fine = Real(64) * std::numeric_limits<Real>::epsilon() * radius +
+                        8 * d * std::numeric_limits<Real>::epsilon() * maxabs;
+      if (fine < tol && engine_.compute_rank(fine) == d) {
+        engine_.build(fine);
+        const int again = engine_.count_outside(tol);  // skipped at the promised tolerance
+        if (again < skipped_) {
+          skipped_ = again;
+        } else {
+          engine_.compute_rank(tol);
+          skipped_ = engine_.build(tol);
+        }
+      }
+    }
     extract(options, tol);
     return;
   }

@@ -209,6 +209,16 @@ class QuickhullEngine {
     return stamp_;
   }
 
+  /// Number of points more than t above some alive facet (O(n F)).
+  int count_outside(Real t) const {
+    int count = 0;
+    for (int q = 0; q < n_; ++q) {
+      Real dist = t;
+      count += farthest_facet(q, &dist) >= 0 ? 1 : 0;
+    }
+    return count;
+  }
+
   /// The alive facet point q is farthest above, if more than *dist (updated); else -1.
   int farthest_facet(int q, Real* dist) const {
     int best = -1;
