@@ -181,6 +181,27 @@ TEST(QuickhullRegression, NoisyCubeSurfaceContainsEveryPoint) {
   }
 }
 
+// Known failure, bug B8 (open, found in session 6 by the Hull3D noisy-cube benchmark): on a
+// noisy cube surface of 10^4 points, some seeds end with a "hull" that is a flat tetrahedron on
+// one face whose four facets all carry that face's inherited plane (status kOk, 4 simplices,
+// every point "inside"), others with ~1700 points reported as skipped (docs/known_hull_bugs.md,
+// B8). Before session 6 some builds even ended with 0 facets (an insertion with every facet
+// visible and no horizon was committed); that part is fixed. Re-enable when fixed.
+TEST(QuickhullRegression, DISABLED_NoisyCubeSurface10kSeeds1To20) {
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    std::mt19937 rng(seed);
+    const Eigen::Matrix3Xd P = noisy_cube_surface_points(10000, 1e-13, rng);
+    QuickhullWorkspace<double, 3> ws;
+    const auto& hull = ws.compute(P);
+    ASSERT_EQ(hull.status(), HullStatus::kOk) << "seed " << seed;
+    EXPECT_EQ(ws.num_skipped_points(), 0) << "seed " << seed;
+    EXPECT_GE(hull.num_facets(), 6) << "seed " << seed;
+    EXPECT_NEAR(hull.volume(), 8.0, 1e-3) << "seed " << seed;  // the cube [-1, 1]^3
+    const Eigen::MatrixXd excess = (hull.normals().transpose() * P).colwise() - hull.offsets();
+    EXPECT_LE(excess.maxCoeff(), 2 * hull.tolerance()) << "seed " << seed;
+  }
+}
+
 }  // namespace
 }  // namespace test
 }  // namespace graspkit

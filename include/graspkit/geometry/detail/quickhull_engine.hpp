@@ -626,6 +626,10 @@ class QuickhullEngine {
         }
       }
     }
+    // Every facet deleted (a threshold below −tol on a hull that is thin at that scale): no
+    // horizon, no cone. Committing would leave an empty hull (it did, on a noisy cube surface
+    // of 10^5 points: status kOk with 0 facets); this attempt fails instead.
+    if (horizon_.empty()) return false;
     // New facets: [p, sorted ridge vertices], neighbour 0 = the kept facet.
     newf_.clear();
     bool folded = false;
