@@ -168,6 +168,22 @@ TEST(QuickhullRegression, RankFiveSubspaceHull) {
 // and 168 skipped points at 1e5); the repair pass of docs/quickhull.md step 4 keeps every point
 // within tol. (Containment only: the merged structure still has adjacent facets within the
 // checker's coplanarity tolerance here, docs/known_hull_bugs.md.)
+// Largest shortfall, over the 26 directions of {-1, 0, 1}^3 \ {0}, of the hull vertices' support
+// against the input's: max_j u·x_j − max_{v ∈ vertices} u·x_v ≥ 0 (0 for a true hull).
+double max_support_gap(const Eigen::Matrix3Xd& P, const std::vector<int>& vertices) {
+  double gap = 0;
+  for (int a = -1; a <= 1; ++a)
+    for (int b = -1; b <= 1; ++b)
+      for (int c = -1; c <= 1; ++c) {
+        if (a == 0 && b == 0 && c == 0) continue;
+        const Eigen::Vector3d u = Eigen::Vector3d(a, b, c).normalized();
+        double hv = -1e300;
+        for (const int v : vertices) hv = std::max(hv, u.dot(P.col(v)));
+        gap = std::max(gap, (u.transpose() * P).maxCoeff() - hv);
+      }
+  return gap;
+}
+
 TEST(QuickhullRegression, NoisyCubeSurfaceContainsEveryPoint) {
   for (const double noise : {3e-14, 1e-13}) {
     std::mt19937 rng(7);
@@ -176,17 +192,40 @@ TEST(QuickhullRegression, NoisyCubeSurfaceContainsEveryPoint) {
     const auto& hull = ws.compute(P);
     ASSERT_EQ(hull.status(), HullStatus::kOk) << "noise " << noise;
     EXPECT_EQ(ws.num_skipped_points(), 0) << "noise " << noise;
+    // Not a collapsed "hull" that contains the points only through wrong planes (bug B8): in
+    // every direction the hull vertices reach as far as the input does.
+    EXPECT_GE(hull.num_facets(), 6) << "noise " << noise;
+    EXPECT_LE(max_support_gap(P, hull.vertices()), 2 * hull.tolerance()) << "noise " << noise;
     const Eigen::MatrixXd excess = (hull.normals().transpose() * P).colwise() - hull.offsets();
     EXPECT_LE(excess.maxCoeff(), 2 * hull.tolerance()) << "noise " << noise;
+  }
+}
+
+// Bug B8 may make a build wrong, but never silently: either the hull is a true hull (every
+// point within 2 tol, vertices reaching the input's support) or num_skipped_points() > 0.
+// Seeds 2 and 4 collapse (their planes contain every point, the support check reports them),
+// seed 3 builds correctly.
+TEST(QuickhullRegression, NoisyCubeSurfaceFailuresAreReported) {
+  for (const unsigned seed : {2u, 3u, 4u}) {
+    std::mt19937 rng(seed);
+    const Eigen::Matrix3Xd P = noisy_cube_surface_points(10000, 1e-13, rng);
+    QuickhullWorkspace<double, 3> ws;
+    const auto& hull = ws.compute(P);
+    ASSERT_EQ(hull.status(), HullStatus::kOk) << "seed " << seed;
+    if (ws.num_skipped_points() > 0) continue;  // reported
+    EXPECT_LE(max_support_gap(P, hull.vertices()), 2 * hull.tolerance()) << "seed " << seed;
+    const Eigen::MatrixXd excess = (hull.normals().transpose() * P).colwise() - hull.offsets();
+    EXPECT_LE(excess.maxCoeff(), 2 * hull.tolerance()) << "seed " << seed;
   }
 }
 
 // Known failure, bug B8 (open, found in session 6 by the Hull3D noisy-cube benchmark): on a
 // noisy cube surface of 10^4 points, some seeds end with a "hull" that is a flat tetrahedron on
 // one face whose four facets all carry that face's inherited plane (status kOk, 4 simplices,
-// every point "inside"), others with ~1700 points reported as skipped (docs/known_hull_bugs.md,
-// B8). Before session 6 some builds even ended with 0 facets (an insertion with every facet
-// visible and no horizon was committed); that part is fixed. Re-enable when fixed.
+// every point "inside" its planes; now reported by num_skipped_points() through the support
+// check), others with ~1700 points skipped (docs/known_hull_bugs.md, B8). Before session 6 some
+// builds even ended with 0 facets (an insertion with every facet visible and no horizon was
+// committed); that part is fixed. Re-enable when fixed.
 TEST(QuickhullRegression, DISABLED_NoisyCubeSurface10kSeeds1To20) {
   for (unsigned seed = 1; seed <= 20; ++seed) {
     std::mt19937 rng(seed);
@@ -196,7 +235,7 @@ TEST(QuickhullRegression, DISABLED_NoisyCubeSurface10kSeeds1To20) {
     ASSERT_EQ(hull.status(), HullStatus::kOk) << "seed " << seed;
     EXPECT_EQ(ws.num_skipped_points(), 0) << "seed " << seed;
     EXPECT_GE(hull.num_facets(), 6) << "seed " << seed;
-    EXPECT_NEAR(hull.volume(), 8.0, 1e-3) << "seed " << seed;  // the cube [-1, 1]^3
+    EXPECT_LE(max_support_gap(P, hull.vertices()), 2 * hull.tolerance()) << "seed " << seed;
     const Eigen::MatrixXd excess = (hull.normals().transpose() * P).colwise() - hull.offsets();
     EXPECT_LE(excess.maxCoeff(), 2 * hull.tolerance()) << "seed " << seed;
   }

@@ -195,10 +195,12 @@ class QuickhullWorkspace {
   /// Number of input points the last compute() left more than tol outside its simplicial hull:
   /// points that no insertion attempt could add, or vertices at which the surface stayed reflex,
   /// after the bounded repair pass and, when tol is coarser than the double-precision default,
-  /// the rebuild at that default (docs/quickhull.md step 4). 0 on every test set (double,
-  /// float, float-rounded, coarse user tolerances); no input with a count > 0 is known
-  /// (docs/known_hull_bugs.md, B5). Such points may lie outside by more than tol; callers may
-  /// re-run with the columns in another order.
+  /// the rebuild at that default (docs/quickhull.md step 4); or, if larger, the number of input
+  /// points more than 2 tol beyond the hull vertices' reach along a coordinate direction (a
+  /// collapsed build, bug B8). 0 on every grasp test set (double, float, float-rounded, coarse
+  /// user tolerances); > 0 on some noisy 3-D cube surfaces (docs/known_hull_bugs.md, B8). Such
+  /// points may lie outside by more than tol; callers may re-run with the columns in another
+  /// order.
   [[nodiscard]] int num_skipped_points() const noexcept { return skipped_; }
 
  private:
@@ -235,6 +237,27 @@ class QuickhullWorkspace {
       hull_.basis_.resize(d, std::max(rank, 0));
     }
     if (status == HullStatus::kOk || status == HullStatus::kEmpty) hull_.subspace_.reset();
+  }
+
+  /// Support check of the result, O(n·d): along each of the 2d coordinate directions the hull
+  /// vertices must reach as far as the input does. Returns the largest number of input points
+  /// more than 2 tol beyond the vertices' support in one direction (0 for a true hull). It
+  /// turns a build that collapsed while its planes still contain every point (bug B8,
+  /// docs/known_hull_bugs.md) into a reported failure (num_skipped_points()) instead of a
+  /// silent one.
+  int beyond_vertex_support(Real tol) const {
+    const int d = engine_.dim();
+    const int n = engine_.num_points();
+    int worst = 0;
+    for (int i = 0; i < d; ++i)
+      for (const Real s : {Real(1), Real(-1)}) {
+        Real reach = -std::numeric_limits<Real>::infinity();
+        for (const int v : hull_.vertices_) reach = std::max(reach, s * engine_.point(v)[i]);
+        int beyond = 0;
+        for (int j = 0; j < n; ++j) beyond += s * engine_.point(j)[i] > reach + 2 * tol ? 1 : 0;
+        worst = std::max(worst, beyond);
+      }
+    return worst;
   }
 
   /// Runs on the loaded engine; forced_tol > 0 overrides the options' tolerance.
@@ -903,6 +926,7 @@ void QuickhullWorkspace<Scalar, Dim>::run(const QuickhullOptions<Scalar>& option
       }
     }
     extract(options, tol);
+    skipped_ = std::max(skipped_, beyond_vertex_support(tol));
     return;
   }
   const HullStatus status = n < d + 1 ? HullStatus::kTooFewPoints : HullStatus::kLowerDimensional;
