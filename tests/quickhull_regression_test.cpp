@@ -17,6 +17,7 @@
 
 #include "graspkit/geometry/quickhull.hpp"
 #include "support/hull_checker.hpp"
+#include "support/hull_compare.hpp"
 #include "support/quickhull_diff.hpp"
 
 namespace graspkit {
@@ -162,12 +163,6 @@ TEST(QuickhullRegression, RankFiveSubspaceHull) {
   expect_lower_dimensional<double, 6>(c.points, 5, c.name);
 }
 
-// Points on the surface of the cube [-1, 1]^3 (corners excluded) with Gaussian noise of
-// 1-3 tolerances (tol ≈ 3e-14 here): near-coplanar clusters at the scale of the thick facets.
-// The session-4 engine left points 6-15 tol outside at 2000 points (3e3 tol at 1e4, 2e11 tol
-// and 168 skipped points at 1e5); the repair pass of docs/quickhull.md step 4 keeps every point
-// within tol. (Containment only: the merged structure still has adjacent facets within the
-// checker's coplanarity tolerance here, docs/known_hull_bugs.md.)
 // Largest shortfall, over the 26 directions of {-1, 0, 1}^3 \ {0}, of the hull vertices' support
 // against the input's: max_j u·x_j − max_{v ∈ vertices} u·x_v ≥ 0 (0 for a true hull).
 double max_support_gap(const Eigen::Matrix3Xd& P, const std::vector<int>& vertices) {
@@ -184,61 +179,51 @@ double max_support_gap(const Eigen::Matrix3Xd& P, const std::vector<int>& vertic
   return gap;
 }
 
+// A true hull of P: nothing skipped, every point within tol of every facet plane, and not a
+// collapsed "hull" that contains the points only through wrong planes (bug B8): at least the
+// cube's 6 facets, and in every direction the vertices reach as far as the input does.
+// (Containment only: the merged structure has adjacent facets within the checker's
+// coplanarity tolerance here, docs/known_hull_bugs.md B8.)
+void expect_true_hull(const Eigen::Matrix3Xd& P, const QuickhullWorkspace<double, 3>& ws,
+                      const ConvexHull<double, 3>& hull, const std::string& what) {
+  ASSERT_EQ(hull.status(), HullStatus::kOk) << what;
+  EXPECT_EQ(ws.num_skipped_points(), 0) << what;
+  EXPECT_GE(hull.num_facets(), 6) << what;
+  EXPECT_LE(max_support_gap(P, hull.vertices()), 2 * hull.tolerance()) << what;
+  EXPECT_LE(detail::hull_max_excess(hull.normals(), hull.offsets(), P), hull.tolerance()) << what;
+}
+
+// Points on the surface of the cube [-1, 1]^3 (corners excluded) with Gaussian noise of
+// 1-3 tolerances (tol ≈ 3e-14 here): near-coplanar clusters at the scale of the thick facets.
+// The session-4 engine left points 6-15 tol outside at 2000 points (3e3 tol at 1e4, 2e11 tol
+// and 168 skipped points at 1e5); the session-6 engine collapsed some 10^4-point builds into a
+// flat tetrahedron (bug B8) and returned 0 facets at 10^5 points, seed 788. A failed 3-D build
+// is now redone with exact orientation predicates (docs/quickhull.md, "Exact 3-D construction").
 TEST(QuickhullRegression, NoisyCubeSurfaceContainsEveryPoint) {
   for (const double noise : {3e-14, 1e-13}) {
     std::mt19937 rng(7);
     const Eigen::Matrix3Xd P = noisy_cube_surface_points(2000, noise, rng);
     QuickhullWorkspace<double, 3> ws;
-    const auto& hull = ws.compute(P);
-    ASSERT_EQ(hull.status(), HullStatus::kOk) << "noise " << noise;
-    EXPECT_EQ(ws.num_skipped_points(), 0) << "noise " << noise;
-    // Not a collapsed "hull" that contains the points only through wrong planes (bug B8): in
-    // every direction the hull vertices reach as far as the input does.
-    EXPECT_GE(hull.num_facets(), 6) << "noise " << noise;
-    EXPECT_LE(max_support_gap(P, hull.vertices()), 2 * hull.tolerance()) << "noise " << noise;
-    const Eigen::MatrixXd excess = (hull.normals().transpose() * P).colwise() - hull.offsets();
-    EXPECT_LE(excess.maxCoeff(), 2 * hull.tolerance()) << "noise " << noise;
+    expect_true_hull(P, ws, ws.compute(P), "noise " + std::to_string(noise));
   }
 }
 
-// Bug B8 may make a build wrong, but never silently: either the hull is a true hull (every
-// point within 2 tol, vertices reaching the input's support) or num_skipped_points() > 0.
-// Seeds 2 and 4 collapse (their planes contain every point, the support check reports them),
-// seed 3 builds correctly.
-TEST(QuickhullRegression, NoisyCubeSurfaceFailuresAreReported) {
-  for (const unsigned seed : {2u, 3u, 4u}) {
-    std::mt19937 rng(seed);
-    const Eigen::Matrix3Xd P = noisy_cube_surface_points(10000, 1e-13, rng);
-    QuickhullWorkspace<double, 3> ws;
-    const auto& hull = ws.compute(P);
-    ASSERT_EQ(hull.status(), HullStatus::kOk) << "seed " << seed;
-    if (ws.num_skipped_points() > 0) continue;  // reported
-    EXPECT_LE(max_support_gap(P, hull.vertices()), 2 * hull.tolerance()) << "seed " << seed;
-    const Eigen::MatrixXd excess = (hull.normals().transpose() * P).colwise() - hull.offsets();
-    EXPECT_LE(excess.maxCoeff(), 2 * hull.tolerance()) << "seed " << seed;
-  }
-}
-
-// Known failure, bug B8 (open, found in session 6 by the Hull3D noisy-cube benchmark): on a
-// noisy cube surface of 10^4 points, some seeds end with a "hull" that is a flat tetrahedron on
-// one face whose four facets all carry that face's inherited plane (status kOk, 4 simplices,
-// every point "inside" its planes; now reported by num_skipped_points() through the support
-// check), others with ~1700 points skipped (docs/known_hull_bugs.md, B8). Before session 6 some
-// builds even ended with 0 facets (an insertion with every facet visible and no horizon was
-// committed); that part is fixed. Re-enable when fixed.
-TEST(QuickhullRegression, DISABLED_NoisyCubeSurface10kSeeds1To20) {
+// Bug B8's reproducers: at 10^4 points seeds 2, 4, 17 collapsed and 13, 20 skipped ~1700 points.
+TEST(QuickhullRegression, NoisyCubeSurface10kSeeds1To20) {
+  QuickhullWorkspace<double, 3> ws;
   for (unsigned seed = 1; seed <= 20; ++seed) {
     std::mt19937 rng(seed);
     const Eigen::Matrix3Xd P = noisy_cube_surface_points(10000, 1e-13, rng);
-    QuickhullWorkspace<double, 3> ws;
-    const auto& hull = ws.compute(P);
-    ASSERT_EQ(hull.status(), HullStatus::kOk) << "seed " << seed;
-    EXPECT_EQ(ws.num_skipped_points(), 0) << "seed " << seed;
-    EXPECT_GE(hull.num_facets(), 6) << "seed " << seed;
-    EXPECT_LE(max_support_gap(P, hull.vertices()), 2 * hull.tolerance()) << "seed " << seed;
-    const Eigen::MatrixXd excess = (hull.normals().transpose() * P).colwise() - hull.offsets();
-    EXPECT_LE(excess.maxCoeff(), 2 * hull.tolerance()) << "seed " << seed;
+    expect_true_hull(P, ws, ws.compute(P), "seed " + std::to_string(seed));
   }
+}
+
+// The benchmark input that returned 0 facets in session 6 (10^5 points, seed 788).
+TEST(QuickhullRegression, NoisyCubeSurface100kSeed788) {
+  std::mt19937 rng(788);
+  const Eigen::Matrix3Xd P = noisy_cube_surface_points(100000, 1e-13, rng);
+  QuickhullWorkspace<double, 3> ws;
+  expect_true_hull(P, ws, ws.compute(P), "seed 788");
 }
 
 }  // namespace

@@ -887,12 +887,9 @@ void QuickhullWorkspace<Scalar, Dim>::run(const QuickhullOptions<Scalar>& option
   engine_.extent(&maxabs, &radius);
   Real tol = forced_tol;
   if (!(tol > 0)) {
-    if (options.absolute_tolerance > 0) {
-      tol = static_cast<Real>(options.absolute_tolerance);
-    } else {
-      tol = static_cast<Real>(options.relative_tolerance) * radius +
-            8 * d * std::numeric_limits<Real>::epsilon() * maxabs;
-    }
+    tol = detail::hull_distance_tolerance(static_cast<Real>(options.absolute_tolerance),
+                                          static_cast<Real>(options.relative_tolerance), radius,
+                                          maxabs, d);
   }
   if constexpr (Dim == 1 || Dim == Eigen::Dynamic) {
     if (d == 1) {
@@ -912,8 +909,8 @@ void QuickhullWorkspace<Scalar, Dim>::run(const QuickhullOptions<Scalar>& option
       // a double hull, initial simplex included), which the engine's arithmetic resolves;
       // extract() still merges and reports with `tol`. Kept if it leaves fewer points more
       // than tol outside, else the first build is redone.
-      const Real fine = Real(64) * std::numeric_limits<Real>::epsilon() * radius +
-                        8 * d * std::numeric_limits<Real>::epsilon() * maxabs;
+      const Real fine = detail::hull_distance_tolerance(
+          0, Real(64) * std::numeric_limits<Real>::epsilon(), radius, maxabs, d);
       if (fine < tol && engine_.compute_rank(fine) == d) {
         engine_.build(fine);
         const int again = engine_.count_outside(tol);  // skipped at the promised tolerance
@@ -927,6 +924,13 @@ void QuickhullWorkspace<Scalar, Dim>::run(const QuickhullOptions<Scalar>& option
     }
     extract(options, tol);
     skipped_ = std::max(skipped_, beyond_vertex_support(tol));
+    if (d == 3 && skipped_ > 0 && engine_.build_exact3(tol)) {
+      // The tolerance-based build failed (bug B8: a collapsed or mass-skipping build of a
+      // near-coplanar surface). The exact construction (docs/quickhull.md, "Exact 3-D
+      // construction") cannot fail that way: every point ends on or below every triangle.
+      skipped_ = 0;
+      extract(options, tol);
+    }
     return;
   }
   const HullStatus status = n < d + 1 ? HullStatus::kTooFewPoints : HullStatus::kLowerDimensional;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "graspkit/core/error.hpp"
+#include "graspkit/geometry/detail/exact_orient.hpp"
 #include "graspkit/geometry/detail/hull_linalg.hpp"
 
 // The Quickhull engine (Barber, Dobkin & Huhdanpaa 1996) over simplicial facets, with the
@@ -43,6 +44,8 @@ class QuickhullEngine {
   /// The packed d x n point coordinates (column-major), as taken by accurate_null_vector().
   const Real* points_data() const { return pts_.data(); }
   Real tolerance() const { return tol_; }
+  /// True if the last build was the exact 3-D construction (build_exact3) and it succeeded.
+  bool exact() const { return exact_; }
   const Real* interior() const { return interior_; }
 
   /// Copies the d x n points (any Eigen expression) into the engine as doubles.
@@ -77,6 +80,7 @@ class QuickhullEngine {
   /// Builds the full-dimensional hull from the d+1 pivots of compute_rank() (rank must be d).
   /// Returns the number of points that could not be inserted (0 normally).
   int build(Real tol) {
+    exact_ = false;
     tol_ = tol;
     set_rotate_tol();
     const int d = dim();
@@ -146,6 +150,194 @@ class QuickhullEngine {
       dirty_ = true;  // check again after this round's insertions
     }
     return skipped_;
+  }
+
+  /// The exact 3-D build (docs/quickhull.md, "Exact 3-D construction"), run by the workspace
+  /// when build() left points outside or failed the support check: Quickhull over triangles
+  /// whose visibility tests are exact orientation signs (orient3d), not distances against
+  /// tol. A point is above a facet iff it lies strictly on its outer side, so the visible set
+  /// of every insertion is exactly the set of triangles whose plane separates the point from
+  /// the hull, its boundary is a simple cycle and the new cone is convex (weakly, where the
+  /// point lies in a kept facet's plane): the simplicial hull is exact however coplanar the
+  /// input, and extract() merges its coplanar triangles at tol. Every point ends up on or
+  /// below every triangle in exact arithmetic; the double planes (compute_plane) are within
+  /// rounding of the triangles. Facets are stored with their vertices sorted; the outer side
+  /// is kept as an orientation sign per facet. False (nothing usable built) only if the
+  /// initial simplex is flat in exact arithmetic or a horizon is not a simple cycle, which
+  /// exact signs rule out.
+  bool build_exact3(Real tol) {
+    exact_ = false;
+    tol_ = tol;
+    set_rotate_tol();
+    clear_facets();
+    fsign_.clear();
+    pnext_.assign(static_cast<std::size_t>(n_), -1);
+    vstamp_.assign(static_cast<std::size_t>(n_), 0);
+    xstart_.assign(static_cast<std::size_t>(n_), -1);
+    xend_.assign(static_cast<std::size_t>(n_), -1);
+    stamp_ = 0;
+    skipped_ = 0;
+    requeued_ = 0;
+    dirty_ = false;
+    deferred_.clear();
+    simplex_centroid(pts_.data(), 3, pivots_, interior_);
+    // Initial simplex: facet k omits pivot k, its neighbour across pivot j is facet j; the
+    // omitted pivot lies on the inner side.
+    for (int k = 0; k <= 3; ++k) {
+      const int f = alloc_exact3();
+      int* v = mverts(f);
+      int* nb = mnbrs(f);
+      int c = 0;
+      for (int j = 0; j <= 3; ++j) {
+        if (j == k) continue;
+        v[c] = pivots_[j];
+        nb[c] = j;
+        ++c;
+      }
+      const int s = orient3d(point(v[0]), point(v[1]), point(v[2]), point(pivots_[k]));
+      if (s == 0) return false;
+      fsign_[f] = static_cast<signed char>(-s);
+      compute_plane(f);
+    }
+    for (int q = 0; q < n_; ++q) {
+      if (q == pivots_[0] || q == pivots_[1] || q == pivots_[2] || q == pivots_[3]) continue;
+      const Real* x = point(q);
+      for (int f = 0; f <= 3; ++f)
+        if (above3(f, x)) {
+          push_outside(f, q, distance(f, x));
+          break;
+        }
+    }
+    for (int f = 0; f <= 3; ++f)
+      if (fhead_[f] >= 0) pending_.push_back(f);
+    while (!pending_.empty()) {
+      const int f0 = pending_.back();
+      pending_.pop_back();
+      if (!falive_[f0] || fhead_[f0] < 0) continue;
+      if (!insert_exact3(ffar_[f0], f0)) return false;
+    }
+    exact_ = true;
+    // extract() expects sorted vertex lists (its fold test compares ridge orders).
+    for (int f = 0; f < facet_capacity(); ++f) {
+      if (!falive_[f]) continue;
+      int* v = mverts(f);
+      int* nb = mnbrs(f);
+      for (int i = 1; i < 3; ++i)
+        for (int j = i; j > 0 && v[j - 1] > v[j]; --j) {
+          std::swap(v[j - 1], v[j]);
+          std::swap(nb[j - 1], nb[j]);
+          fsign_[f] = static_cast<signed char>(-fsign_[f]);  // a transposition flips it
+        }
+    }
+    return true;
+  }
+
+  /// Exact test: x strictly on the outer side of triangle f.
+  bool above3(int f, const Real* x) const {
+    const int* v = fverts(f);
+    return orient3d(point(v[0]), point(v[1]), point(v[2]), x) * fsign_[f] > 0;
+  }
+
+  int alloc_exact3() {
+    const int f = alloc_facet();
+    if (fsign_.size() < falive_.size()) fsign_.resize(falive_.size(), 0);
+    return f;
+  }
+
+  /// Starts an insertion attempt: a fresh visit stamp, the deletion set {f0}, no horizon.
+  void begin_attempt(int f0) {
+    ++stamp_;
+    visible_.clear();
+    horizon_.clear();
+    visible_.push_back(f0);
+    fstamp_[f0] = stamp_;
+    fdel_[f0] = 1;
+  }
+
+  /// Inserts p, exactly above facet f0: deletes the triangles p is exactly above (a connected
+  /// set), fans p over the horizon cycle and files the deleted facets' outside points with the
+  /// new triangles. A triangle (t0, t1, t2) stored with sign s has its outer side where
+  /// s · orient3d(t0, t1, t2, x) > 0. The new triangle on a horizon edge of a deleted facet is
+  /// (p, a, b) with sign +1, (a, b) being the edge in the direction the deleted facet's outer
+  /// orientation runs it, so the new surface is oriented the way the deleted one was (shared
+  /// edges run in opposite directions). Horizon vertices map to the new triangle whose edge
+  /// starts (xstart_) and ends (xend_) there, which links the cone.
+  bool insert_exact3(int p, int f0) {
+    const Real* x = point(p);
+    begin_attempt(f0);
+    for (std::size_t i = 0; i < visible_.size(); ++i) {
+      const int f = visible_[i];
+      const int* nb = fnbrs(f);
+      for (int k = 0; k < 3; ++k) {
+        const int g = nb[k];
+        if (fstamp_[g] != stamp_) {
+          fstamp_[g] = stamp_;
+          fdel_[g] = above3(g, x) ? 1 : 0;
+          if (fdel_[g]) visible_.push_back(g);
+        }
+        if (!fdel_[g]) horizon_.push_back(Horizon{f, k, g, 0, 0});
+      }
+    }
+    newf_.clear();
+    bool simple = true;
+    for (const Horizon& h : horizon_) {
+      const int nf = alloc_exact3();
+      const int* fv = fverts(h.facet);
+      // the ridge in the direction the deleted facet's outer orientation runs it
+      const bool pos = fsign_[h.facet] > 0;
+      const int t1 = fv[(h.slot + (pos ? 1 : 2)) % 3], t2 = fv[(h.slot + (pos ? 2 : 1)) % 3];
+      int* v = mverts(nf);
+      v[0] = p;
+      v[1] = t1;
+      v[2] = t2;
+      mnbrs(nf)[0] = h.kept;
+      fsign_[nf] = 1;
+      simple &= xstart_[t1] < 0 && xend_[t2] < 0;
+      xstart_[t1] = nf;
+      xend_[t2] = nf;
+      newf_.push_back(nf);
+    }
+    for (const int nf : newf_) {
+      const int* v = fverts(nf);
+      int* nb = mnbrs(nf);
+      nb[1] = xstart_[v[2]];  // shares edge (t2, p)
+      nb[2] = xend_[v[1]];    // shares edge (p, t1)
+      simple &= nb[1] >= 0 && nb[2] >= 0;
+    }
+    for (const int nf : newf_) {
+      xstart_[fverts(nf)[1]] = -1;
+      xend_[fverts(nf)[2]] = -1;
+    }
+    if (!simple || horizon_.empty()) return false;
+    for (std::size_t i = 0; i < horizon_.size(); ++i) {
+      int* nb = mnbrs(horizon_[i].kept);
+      for (int k = 0; k < 3; ++k)
+        if (nb[k] == horizon_[i].facet) {
+          nb[k] = newf_[i];
+          break;
+        }
+      compute_plane(newf_[i]);
+    }
+    for (const int f : visible_) {
+      falive_[f] = 0;
+      for (int q = fhead_[f]; q >= 0;) {
+        const int next = pnext_[q];
+        if (q != p) {
+          const Real* xq = point(q);
+          for (const int nf : newf_)
+            if (above3(nf, xq)) {
+              push_outside(nf, q, distance(nf, xq));
+              break;
+            }
+        }
+        q = next;
+      }
+      fhead_[f] = -1;
+      free_.push_back(f);
+    }
+    for (const int nf : newf_)
+      if (fhead_[nf] >= 0) pending_.push_back(nf);
+    return true;
   }
 
   /// Repair pass (docs/quickhull.md step 4), run only after an unchecked or merged insertion or
@@ -601,12 +793,7 @@ class QuickhullEngine {
   bool add_point(int p, int f0, Real threshold, Spread spread, bool strict) {
     const int d = dim();
     const Real* x = point(p);
-    ++stamp_;
-    visible_.clear();
-    horizon_.clear();
-    visible_.push_back(f0);
-    fstamp_[f0] = stamp_;
-    fdel_[f0] = 1;
+    begin_attempt(f0);
     fvd_[f0] = distance(f0, x);
     bool ambiguous = false;  // a deleted facet p is not > tol above, or a kept one not tol below
     for (std::size_t i = 0; i < visible_.size(); ++i) {
@@ -935,6 +1122,7 @@ class QuickhullEngine {
   int stamp_ = 0;
   int skipped_ = 0;
   bool dirty_ = false;
+  bool exact_ = false;
   static constexpr int kMaxMergeSteps = 64;
   std::vector<int> grow_, comp_;  // add_point_merged: facets to delete next, component BFS
   std::vector<int> mark_;         // per facet scratch of add_point_merged (0 outside it)
@@ -957,6 +1145,10 @@ class QuickhullEngine {
   std::vector<int> vstamp_;  // per point: stamp_ of the last insertion that visited it
   std::vector<int> lost_;    // (vertex, new facet) pairs re-queued by a last-resort insertion
   std::vector<int> deferred_, retry_;  // points whose insertion failed, retried later
+  // build_exact3
+  std::vector<signed char> fsign_;  // per facet: outer side = sign · orient3d(v0, v1, v2, x) > 0
+  std::vector<int> xstart_,
+      xend_;  // per point: new triangle whose horizon edge starts / ends there
   int requeued_ = 0;
 
   // per-insertion scratch
