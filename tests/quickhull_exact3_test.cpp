@@ -183,6 +183,13 @@ TEST(QuickhullExact3, NoisyCubeSurfacesAreExactHulls) {
   }
   std::mt19937 rng(2);  // a session-6 collapse (bug B8)
   expect_exact_simplicial_hull(noisy_cube_surface_points(10000, 1e-13, rng), "10k seed 2");
+  // extreme scales and a far translation (the double-distance filter of each triangle scales
+  // with the extent; the exact stage must take over where it cannot decide)
+  std::mt19937 rng2(9);
+  const Eigen::Matrix3Xd P = noisy_cube_surface_points(2000, 1e-13, rng2);
+  expect_exact_simplicial_hull(P * 1e-6, "scale 1e-6");
+  expect_exact_simplicial_hull(P * 1e6, "scale 1e6");
+  expect_exact_simplicial_hull(P.colwise() + Eigen::Vector3d(1e3, -2e3, 5e2), "offset 1e3");
 }
 
 TEST(QuickhullExact3, LatticeWithExactlyCoplanarFaces) {
@@ -194,6 +201,13 @@ TEST(QuickhullExact3, LatticeWithExactlyCoplanarFaces) {
     for (int j = 0; j < 5; ++j)
       for (int k = 0; k < 5; ++k) P.col(c++) = Eigen::Vector3d(i, j, k) * 0.1;  // inexact 0.1
   expect_exact_simplicial_hull(P, "lattice");
+  // merged: the cube's 6 faces and 8 corners, whatever the triangulation of the faces
+  const auto hull = quickhull<double, 3>(P);
+  ASSERT_EQ(hull.status(), HullStatus::kOk);
+  EXPECT_EQ(hull.num_facets(), 6);
+  EXPECT_EQ(hull.vertices(), (std::vector<int>{0, 4, 20, 24, 100, 104, 120, 124}));
+  EXPECT_NEAR(hull.volume(), 0.4 * 0.4 * 0.4, 1e-15);
+  for (int f = 0; f < 6; ++f) EXPECT_EQ(hull.facet_neighbors()[f].size(), 4u);
 }
 
 TEST(QuickhullExact3, DynamicDimensionBuildsTheSameHull) {

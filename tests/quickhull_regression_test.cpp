@@ -181,9 +181,13 @@ double max_support_gap(const Eigen::Matrix3Xd& P, const std::vector<int>& vertic
 
 // A true hull of P: nothing skipped, every point within tol of every facet plane, and not a
 // collapsed "hull" that contains the points only through wrong planes (bug B8): at least the
-// cube's 6 facets, and in every direction the vertices reach as far as the input does.
-// (Containment only: the merged structure has adjacent facets within the checker's
-// coplanarity tolerance here, docs/known_hull_bugs.md B8.)
+// cube's 6 facets, in every direction the vertices reach as far as the input does, and the
+// volume of a hull inside [-1, 1]^3 that holds the surface points. Of the hull checker's
+// structure rules, the two the region-growing merge of an exact 3-D hull guarantees
+// (docs/quickhull.md, "Exact 3-D construction"): every facet's vertices within tol of its plane,
+// and adjacent facets not coplanar (each has a vertex deeper than tol/2 below the other's
+// plane). The checker's ridge rule fails at a few notch vertices per hull (bug B9,
+// docs/known_hull_bugs.md).
 void expect_true_hull(const Eigen::Matrix3Xd& P, const QuickhullWorkspace<double, 3>& ws,
                       const ConvexHull<double, 3>& hull, const std::string& what) {
   ASSERT_EQ(hull.status(), HullStatus::kOk) << what;
@@ -191,14 +195,32 @@ void expect_true_hull(const Eigen::Matrix3Xd& P, const QuickhullWorkspace<double
   EXPECT_GE(hull.num_facets(), 6) << what;
   EXPECT_LE(max_support_gap(P, hull.vertices()), 2 * hull.tolerance()) << what;
   EXPECT_LE(detail::hull_max_excess(hull.normals(), hull.offsets(), P), hull.tolerance()) << what;
+  EXPECT_GT(hull.volume(), 7.98) << what;
+  EXPECT_LE(hull.volume(), 8.0) << what;
+  const double tol = hull.tolerance();
+  const auto depth = [&](int f, int v) {  // how far vertex v lies below facet f's plane
+    return hull.offsets()(f) - hull.normals().col(f).dot(P.col(v));
+  };
+  int off_plane = 0, coplanar = 0;
+  for (int f = 0; f < hull.num_facets(); ++f) {
+    for (const int v : hull.facet_vertices()[f]) off_plane += std::abs(depth(f, v)) > tol ? 1 : 0;
+    for (const int g : hull.facet_neighbors()[f]) {
+      double below_g = 0, below_f = 0;
+      for (const int v : hull.facet_vertices()[g]) below_g = std::max(below_g, depth(f, v));
+      for (const int v : hull.facet_vertices()[f]) below_f = std::max(below_f, depth(g, v));
+      coplanar += below_g <= tol / 2 || below_f <= tol / 2 ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(off_plane, 0) << what << ": facet vertices more than tol off their plane";
+  EXPECT_EQ(coplanar, 0) << what << ": adjacent facets coplanar within tol/2";
 }
 
 // Points on the surface of the cube [-1, 1]^3 (corners excluded) with Gaussian noise of
 // 1-3 tolerances (tol ≈ 3e-14 here): near-coplanar clusters at the scale of the thick facets.
 // The session-4 engine left points 6-15 tol outside at 2000 points (3e3 tol at 1e4, 2e11 tol
 // and 168 skipped points at 1e5); the session-6 engine collapsed some 10^4-point builds into a
-// flat tetrahedron (bug B8) and returned 0 facets at 10^5 points, seed 788. A failed 3-D build
-// is now redone with exact orientation predicates (docs/quickhull.md, "Exact 3-D construction").
+// flat tetrahedron (bug B8) and returned 0 facets at 10^5 points, seed 788. 3-D hulls are now
+// built with exact orientation predicates (docs/quickhull.md, "Exact 3-D construction").
 TEST(QuickhullRegression, NoisyCubeSurfaceContainsEveryPoint) {
   for (const double noise : {3e-14, 1e-13}) {
     std::mt19937 rng(7);

@@ -332,8 +332,10 @@ class QuickhullWorkspace {
     fold_.assign(static_cast<std::size_t>(s), 0);
     split_.assign(static_cast<std::size_t>(s), 0);
     orient_.assign(static_cast<std::size_t>(s), 2);  // 2: not computed yet
-    // 1. merge coplanar neighbours
-    if (options.merge_coplanar) {
+    // 1. merge coplanar neighbours (an exact 3-D hull: plane-bounded region growing instead)
+    const bool exact = engine_.exact();
+    if (options.merge_coplanar && exact) group_exact3(tol);
+    if (options.merge_coplanar && !exact) {
       for (int a = 0; a < s; ++a) {
         const int f = simp_[a];
         const int* nb = engine_.fnbrs(f);
@@ -425,8 +427,10 @@ class QuickhullWorkspace {
         const int* gv = gv_.data() + b0;
         LD nrm[detail::kHullMaxDim];
         int sub[detail::kHullMaxDim] = {};
+        // an exact 3-D hull's group: the plane of its seed triangle, its union-find root
+        const int seed = exact ? find(gsimp_[group_begin_[g]]) : gsimp_[group_begin_[g]];
         const bool engine_plane =
-            m == d && split_[static_cast<std::size_t>(gsimp_[group_begin_[g]])];
+            exact || (m == d && split_[static_cast<std::size_t>(gsimp_[group_begin_[g]])]);
         if (m == d) {
           for (int k = 0; k < d; ++k) sub[k] = gv[k];
         } else {
@@ -435,7 +439,7 @@ class QuickhullWorkspace {
         if (engine_plane) {
           // a simplex split off a non-coplanar group (below): its engine plane, which holds
           // every point within tol, not the plane through its vertices (a sliver's may tilt)
-          const Real* ne = engine_.fnormal(simp_[gsimp_[group_begin_[g]]]);
+          const Real* ne = engine_.fnormal(simp_[seed]);
           for (int i = 0; i < d; ++i) nrm[i] = ne[i];
         } else {
           // double QR when the subset is well conditioned, long double otherwise
@@ -462,7 +466,7 @@ class QuickhullWorkspace {
         LD lo = 0, hi = 0;
         long_double_spread(gv, m, d, nrm, &lo, &hi);
         bool refit = false;
-        if (m > d && hi - lo > static_cast<LD>(tol) / 4) {
+        if (!exact && m > d && hi - lo > static_cast<LD>(tol) / 4) {
           refit = true;
           LD mean[detail::kHullMaxDim] = {};
           for (int t = 0; t < m; ++t) {
@@ -550,7 +554,11 @@ class QuickhullWorkspace {
         if (target < 0) continue;
         const int ra = find(gsimp_[group_begin_[g]]), rb = find(gsimp_[group_begin_[target]]);
         if (ra != rb) {
-          parent_[std::max(ra, rb)] = std::min(ra, rb);
+          // (an exact hull's root is the seed whose plane the group takes: the target's)
+          if (exact)
+            parent_[ra] = rb;
+          else
+            parent_[std::max(ra, rb)] = std::min(ra, rb);
           fold_[static_cast<std::size_t>(ra)] = 1;  // fragments overlap their facet
           merged = true;
         }
@@ -615,6 +623,95 @@ class QuickhullWorkspace {
       vol += cones;
     }
     hull_.volume_ = static_cast<Scalar>(vol);
+  }
+
+  /// Step 1 for an exact 3-D hull (docs/quickhull.md, "Exact 3-D construction"): every
+  /// triangle's plane holds every input point (within rounding), so a group that takes the
+  /// plane of one of its triangles (its seed, the union-find root) contains the input, and it
+  /// is a true facet when all its vertices lie within tol of that plane. Seeds in order of
+  /// decreasing area grow over unassigned neighbours whose vertices lie within 0.99 tol of the
+  /// seed's plane; then adjacent groups merge while all vertices of one lie within 0.99 tol of
+  /// the other's plane. Afterwards no two adjacent groups can take either plane for both, so
+  /// each has a vertex deeper than 0.99 tol below the other's plane.
+  void group_exact3(Real tol) {
+    const int s = static_cast<int>(simp_.size());
+    const Real tau = Real(0.99) * tol;
+    // true if every vertex of simplex b lies within tau below simplex a's plane
+    const auto holds = [&](int a, int b) {
+      const int* v = engine_.fverts(simp_[b]);
+      for (int k = 0; k < 3; ++k)
+        if (engine_.distance(simp_[a], engine_.point(v[k])) < -tau) return false;
+      return true;
+    };
+    order_.resize(static_cast<std::size_t>(s));
+    area_.resize(static_cast<std::size_t>(s));
+    for (int a = 0; a < s; ++a) {
+      const int* v = engine_.fverts(simp_[a]);
+      const Real* x0 = engine_.point(v[0]);
+      const Real* x1 = engine_.point(v[1]);
+      const Real* x2 = engine_.point(v[2]);
+      Real e1[3], e2[3];
+      for (int i = 0; i < 3; ++i) {
+        e1[i] = x1[i] - x0[i];
+        e2[i] = x2[i] - x0[i];
+      }
+      const Real c0 = e1[1] * e2[2] - e1[2] * e2[1], c1 = e1[2] * e2[0] - e1[0] * e2[2],
+                 c2 = e1[0] * e2[1] - e1[1] * e2[0];
+      area_[static_cast<std::size_t>(a)] = c0 * c0 + c1 * c1 + c2 * c2;
+      order_[static_cast<std::size_t>(a)] = a;
+      parent_[a] = -1;
+    }
+    std::sort(order_.begin(), order_.end(), [&](int a, int b) {
+      const Real x = area_[static_cast<std::size_t>(a)], y = area_[static_cast<std::size_t>(b)];
+      return x > y || (x == y && a < b);
+    });
+    for (const int seed : order_) {
+      if (parent_[seed] >= 0) continue;
+      parent_[seed] = seed;
+      queue_.assign(1, seed);
+      for (std::size_t i = 0; i < queue_.size(); ++i) {
+        const int* nb = engine_.fnbrs(simp_[queue_[i]]);
+        for (int k = 0; k < 3; ++k) {
+          const int b = loc_[nb[k]];
+          if (parent_[b] >= 0 || !holds(seed, b)) continue;
+          parent_[b] = seed;
+          queue_.push_back(b);
+        }
+      }
+    }
+    // merge adjacent groups while one's plane holds both (members listed by root)
+    for (int pass = 0; pass < 16; ++pass) {
+      group_begin_.assign(static_cast<std::size_t>(s) + 1, 0);
+      for (int a = 0; a < s; ++a) ++group_begin_[static_cast<std::size_t>(find(a)) + 1];
+      for (int a = 0; a < s; ++a) group_begin_[a + 1] += group_begin_[a];
+      gsimp_.resize(static_cast<std::size_t>(s));
+      cursor_.assign(group_begin_.begin(), group_begin_.end() - 1);
+      for (int a = 0; a < s; ++a) gsimp_[static_cast<std::size_t>(cursor_[find(a)]++)] = a;
+      const auto group_holds = [&](int ra, int rb) {  // ra's plane holds all of group rb
+        for (int t = group_begin_[rb]; t < group_begin_[rb + 1]; ++t)
+          if (!holds(ra, gsimp_[t])) return false;
+        return true;
+      };
+      touched_.assign(static_cast<std::size_t>(s), 0);
+      bool changed = false;
+      for (int a = 0; a < s; ++a) {
+        const int* nb = engine_.fnbrs(simp_[a]);
+        for (int k = 0; k < 3; ++k) {
+          const int ra = find(a), rb = find(loc_[nb[k]]);
+          if (ra == rb || touched_[ra] || touched_[rb]) continue;
+          if (group_holds(ra, rb)) {
+            parent_[rb] = ra;
+          } else if (group_holds(rb, ra)) {
+            parent_[ra] = rb;
+          } else {
+            continue;
+          }
+          touched_[ra] = touched_[rb] = 1;  // regroup before they take part again
+          changed = true;
+        }
+      }
+      if (!changed) break;
+    }
   }
 
   /// Sign of D_f = det[n_f, v_1 - v_0, ..., v_{d-1} - v_0] over simplex f's sorted vertices
@@ -863,6 +960,9 @@ class QuickhullWorkspace {
   std::vector<unsigned char> split_;  // per simplex: split off a non-coplanar group
   std::vector<int> bad_;              // groups to split in this pass
   std::vector<signed char> orient_;
+  std::vector<int> order_, queue_;  // group_exact3: seeds by area, region-growing queue
+  std::vector<Real> area_;          // group_exact3: squared doubled area per simplex
+  std::vector<unsigned char> touched_;
 };
 
 // Out of the class body on purpose (see QualityEvaluator in quality/ferrari_canny.hpp): an
@@ -900,7 +1000,10 @@ void QuickhullWorkspace<Scalar, Dim>::run(const QuickhullOptions<Scalar>& option
   const int rank = engine_.compute_rank(tol);
   if (rank == d) {
     reset_hull(HullStatus::kOk, d, d, tol);
-    skipped_ = engine_.build(tol);
+    // 3-D: the exact construction (docs/quickhull.md, "Exact 3-D construction"); the
+    // tolerance-based build below only if it returned false, which exact signs rule out
+    const bool exact = d == 3 && engine_.build_exact3(tol);
+    skipped_ = exact ? 0 : engine_.build(tol);
     if (skipped_ > 0) {
       // Fallback (docs/quickhull.md, step 4): with a tolerance far above the double arithmetic
       // of the engine (float input, or a large user tolerance) an insertion can see a facet as
@@ -923,14 +1026,9 @@ void QuickhullWorkspace<Scalar, Dim>::run(const QuickhullOptions<Scalar>& option
       }
     }
     extract(options, tol);
-    skipped_ = std::max(skipped_, beyond_vertex_support(tol));
-    if (d == 3 && skipped_ > 0 && engine_.build_exact3(tol)) {
-      // The tolerance-based build failed (bug B8: a collapsed or mass-skipping build of a
-      // near-coplanar surface). The exact construction (docs/quickhull.md, "Exact 3-D
-      // construction") cannot fail that way: every point ends on or below every triangle.
-      skipped_ = 0;
-      extract(options, tol);
-    }
+    // a collapsed tolerance-based build (bug B8) contains every point through wrong planes;
+    // the exact construction cannot collapse
+    if (!exact) skipped_ = std::max(skipped_, beyond_vertex_support(tol));
     return;
   }
   const HullStatus status = n < d + 1 ? HullStatus::kTooFewPoints : HullStatus::kLowerDimensional;

@@ -181,6 +181,7 @@ class QuickhullEngine {
     dirty_ = false;
     deferred_.clear();
     simplex_centroid(pts_.data(), 3, pivots_, interior_);
+    extent(&ext_maxabs_, &ext_radius_);
     // Initial simplex: facet k omits pivot k, its neighbour across pivot j is facet j; the
     // omitted pivot lies on the inner side.
     for (int k = 0; k <= 3; ++k) {
@@ -197,7 +198,7 @@ class QuickhullEngine {
       const int s = orient3d(point(v[0]), point(v[1]), point(v[2]), point(pivots_[k]));
       if (s == 0) return false;
       fsign_[f] = static_cast<signed char>(-s);
-      compute_plane(f);
+      exact_plane(f);
     }
     for (int q = 0; q < n_; ++q) {
       if (q == pivots_[0] || q == pivots_[1] || q == pivots_[2] || q == pivots_[3]) continue;
@@ -233,15 +234,53 @@ class QuickhullEngine {
   }
 
   /// Exact test: x strictly on the outer side of triangle f.
+  /// The double plane distance decides when it is farther from 0 than the facet's bound
+  /// (fbound_, exact_plane()); orient3d() otherwise.
   bool above3(int f, const Real* x) const {
+    const Real dist = distance(f, x);
+    if (dist > fbound_[f]) return true;
+    if (dist < -fbound_[f]) return false;
     const int* v = fverts(f);
     return orient3d(point(v[0]), point(v[1]), point(v[2]), x) * fsign_[f] > 0;
   }
 
   int alloc_exact3() {
     const int f = alloc_facet();
-    if (fsign_.size() < falive_.size()) fsign_.resize(falive_.size(), 0);
+    if (fsign_.size() < falive_.size()) {
+      fsign_.resize(falive_.size(), 0);
+      fbound_.resize(falive_.size(), 0);
+    }
     return f;
+  }
+
+  /// compute_plane() plus a bound on the error of distance(f, x) against the exact triangle's
+  /// signed distance, for x within the points' diameter D = 2R. Rounded edge vectors a, b
+  /// (longest edge L) give a cross product off by at most ~6.3 eps L², so the normal's angle
+  /// is off by ~6.3 eps L / h = 12.6 eps L² / |a × b| (h the height over the longest edge);
+  /// over D that moves the distance by D times as much, and the rounding of nᵀx − b adds
+  /// ~16 eps max|x|. The bound is 64 eps (D L² / |a × b| + max|x|), 10x that estimate;
+  /// infinite for a triangle that is flat in double.
+  void exact_plane(int f) {
+    compute_plane(f);
+    const int* v = fverts(f);
+    const Real* x0 = point(v[0]);
+    const Real* x1 = point(v[1]);
+    const Real* x2 = point(v[2]);
+    Real a[3], b[3], e[3];
+    for (int i = 0; i < 3; ++i) {
+      a[i] = x1[i] - x0[i];
+      b[i] = x2[i] - x0[i];
+      e[i] = x2[i] - x1[i];
+    }
+    const Real c0 = a[1] * b[2] - a[2] * b[1], c1 = a[2] * b[0] - a[0] * b[2],
+               c2 = a[0] * b[1] - a[1] * b[0];
+    const Real cross = std::sqrt(c0 * c0 + c1 * c1 + c2 * c2);
+    const Real l2 =
+        std::max({a[0] * a[0] + a[1] * a[1] + a[2] * a[2], b[0] * b[0] + b[1] * b[1] + b[2] * b[2],
+                  e[0] * e[0] + e[1] * e[1] + e[2] * e[2]});
+    const Real eps = std::numeric_limits<Real>::epsilon();
+    fbound_[f] = cross > 0 ? 64 * eps * (2 * ext_radius_ * l2 / cross + ext_maxabs_)
+                           : std::numeric_limits<Real>::infinity();
   }
 
   /// Starts an insertion attempt: a fresh visit stamp, the deletion set {f0}, no horizon.
@@ -316,7 +355,7 @@ class QuickhullEngine {
           nb[k] = newf_[i];
           break;
         }
-      compute_plane(newf_[i]);
+      exact_plane(newf_[i]);
     }
     for (const int f : visible_) {
       falive_[f] = 0;
@@ -1146,6 +1185,8 @@ class QuickhullEngine {
   std::vector<int> lost_;    // (vertex, new facet) pairs re-queued by a last-resort insertion
   std::vector<int> deferred_, retry_;  // points whose insertion failed, retried later
   // build_exact3
+  std::vector<Real> fbound_;  // per facet: error bound of its double plane distance
+  Real ext_maxabs_ = 0, ext_radius_ = 0;
   std::vector<signed char> fsign_;  // per facet: outer side = sign · orient3d(v0, v1, v2, x) > 0
   std::vector<int> xstart_,
       xend_;  // per point: new triangle whose horizon edge starts / ends there
