@@ -192,6 +192,21 @@ TEST(QuickhullExact3, NoisyCubeSurfacesAreExactHulls) {
   expect_exact_simplicial_hull(P.colwise() + Eigen::Vector3d(1e3, -2e3, 5e2), "offset 1e3");
 }
 
+// A slab 1e-11 thick (about 700 tol): the interior point lies within ~1e-11 of the two large
+// faces, so the double planes are oriented by the exact signs, not by the interior point.
+TEST(QuickhullExact3, ThinSlab) {
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::Matrix3Xd P(3, 3000);
+  for (int j = 0; j < P.cols(); ++j) P.col(j) = Eigen::Vector3d(u(rng), u(rng), 5e-12 * u(rng));
+  expect_exact_simplicial_hull(P, "slab");
+  const auto hull = quickhull<double, 3>(P);
+  ASSERT_EQ(hull.status(), HullStatus::kOk);
+  EXPECT_LE(((hull.normals().transpose() * P).colwise() - hull.offsets()).maxCoeff(),
+            hull.tolerance());
+  EXPECT_NEAR(hull.volume(), 4 * 1e-11, 4e-12);
+}
+
 TEST(QuickhullExact3, LatticeWithExactlyCoplanarFaces) {
   // the 5 x 5 x 5 integer lattice: 98 of its points lie on the cube's faces, all but the 8
   // corners exactly inside a face or an edge

@@ -41,6 +41,8 @@ enum class HullStatus {
 /// with R the half-diagonal of the points' bounding box. A point is outside a facet when its
 /// distance exceeds tol; points within tol of the affine span of others do not raise the rank;
 /// adjacent simplices whose opposite vertices lie within tol of each other's plane are merged.
+/// In 3-D the simplicial hull is built with exact orientation signs and tol only decides the
+/// rank and the merge (docs/quickhull.md, "Exact 3-D construction").
 template <typename Scalar = double>
 struct QuickhullOptions {
   /// Relative distance tolerance (times the bounding-box half-diagonal R). Must be >= 0.

@@ -11,7 +11,9 @@
 // and Fast Robust Geometric Predicates" (1997); the exact stage here is a plain expansion sum
 // of the 24 Leibniz terms of the 4 x 4 determinant, not his adaptive stages. Exact as long as
 // no product of three coordinates (or the rounding error of one) underflows: every nonzero
-// coordinate above ~1e-90 in magnitude, far beyond the scales the hull supports.
+// coordinate above ~1e-90 in magnitude, far beyond the scales the hull supports. Needs IEEE
+// double arithmetic with round-to-nearest (no -ffast-math, no x87 extended precision), as
+// every error-free transformation does.
 
 namespace graspkit {
 namespace detail {

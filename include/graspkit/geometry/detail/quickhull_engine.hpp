@@ -281,6 +281,17 @@ class QuickhullEngine {
     const Real eps = std::numeric_limits<Real>::epsilon();
     fbound_[f] = cross > 0 ? 64 * eps * (2 * ext_radius_ * l2 / cross + ext_maxabs_)
                            : std::numeric_limits<Real>::infinity();
+    // The outer normal is −fsign · (a × b) (orient3d is positive on the side a × b points
+    // away from). compute_plane() oriented n by the interior point, which can be within
+    // rounding of a plane on thin input; the exact sign decides instead.
+    if (cross > 0) {
+      Real* n = mnormal(f);
+      const Real along = n[0] * c0 + n[1] * c1 + n[2] * c2;
+      if (along * fsign_[f] > 0) {
+        for (int i = 0; i < 3; ++i) n[i] = -n[i];
+        fb_[f] = -fb_[f];
+      }
+    }
   }
 
   /// Starts an insertion attempt: a fresh visit stamp, the deletion set {f0}, no horizon.
