@@ -649,17 +649,9 @@ class QuickhullWorkspace {
     area_.resize(static_cast<std::size_t>(s));
     for (int a = 0; a < s; ++a) {
       const int* v = engine_.fverts(simp_[a]);
-      const Real* x0 = engine_.point(v[0]);
-      const Real* x1 = engine_.point(v[1]);
-      const Real* x2 = engine_.point(v[2]);
-      Real e1[3], e2[3];
-      for (int i = 0; i < 3; ++i) {
-        e1[i] = x1[i] - x0[i];
-        e2[i] = x2[i] - x0[i];
-      }
-      const Real c0 = e1[1] * e2[2] - e1[2] * e2[1], c1 = e1[2] * e2[0] - e1[0] * e2[2],
-                 c2 = e1[0] * e2[1] - e1[1] * e2[0];
-      area_[static_cast<std::size_t>(a)] = c0 * c0 + c1 * c1 + c2 * c2;
+      Real c[3];
+      detail::triangle_cross(engine_.point(v[0]), engine_.point(v[1]), engine_.point(v[2]), c);
+      area_[static_cast<std::size_t>(a)] = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
       order_[static_cast<std::size_t>(a)] = a;
       parent_[a] = -1;
     }

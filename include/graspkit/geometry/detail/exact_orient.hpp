@@ -43,6 +43,21 @@ inline int expansion_add_product3(double* e, int m, double sign, double a, doubl
   return expansion_grow(e, m, sign * hi.hi);
 }
 
+/// Sign of the expansion e[0..m): that of its largest (last) component, 0 if it is empty.
+inline int expansion_sign(const double* e, int m) { return m == 0 ? 0 : (e[m - 1] > 0 ? 1 : -1); }
+
+/// Adds sign · det[r0; r1; r2] (rows) to the expansion e[0..m) exactly, by its six Leibniz
+/// terms; returns the new length (at most m + 24).
+inline int expansion_add_det3(double* e, int m, double sign, const double* r0, const double* r1,
+                              const double* r2) {
+  m = expansion_add_product3(e, m, sign, r0[0], r1[1], r2[2]);
+  m = expansion_add_product3(e, m, -sign, r0[0], r1[2], r2[1]);
+  m = expansion_add_product3(e, m, -sign, r0[1], r1[0], r2[2]);
+  m = expansion_add_product3(e, m, sign, r0[1], r1[2], r2[0]);
+  m = expansion_add_product3(e, m, sign, r0[2], r1[0], r2[1]);
+  return expansion_add_product3(e, m, -sign, r0[2], r1[1], r2[0]);
+}
+
 inline int orient3d_expansion(const double* a, const double* b, const double* c, const double* d);
 
 /// Exact sign of det[a − d; b − d; c − d] (rows), i.e. of the 4 x 4 determinant with rows
@@ -65,15 +80,7 @@ inline int orient3d_exact(const double* a, const double* b, const double* c, con
   }
   if (exact_differences) {
     double e[24];
-    int m = 0;
-    m = expansion_add_product3(e, m, 1, u[0][0], u[1][1], u[2][2]);
-    m = expansion_add_product3(e, m, -1, u[0][0], u[1][2], u[2][1]);
-    m = expansion_add_product3(e, m, -1, u[0][1], u[1][0], u[2][2]);
-    m = expansion_add_product3(e, m, 1, u[0][1], u[1][2], u[2][0]);
-    m = expansion_add_product3(e, m, 1, u[0][2], u[1][0], u[2][1]);
-    m = expansion_add_product3(e, m, -1, u[0][2], u[1][1], u[2][0]);
-    if (m == 0) return 0;
-    return e[m - 1] > 0 ? 1 : -1;
+    return expansion_sign(e, expansion_add_det3(e, 0, 1, u[0], u[1], u[2]));
   }
   return orient3d_expansion(a, b, c, d);
 }
@@ -93,16 +100,9 @@ inline int orient3d_expansion(const double* a, const double* b, const double* c,
     int c3 = 0;
     for (int r = 0; r < 4; ++r)
       if (r != skip) r3[c3++] = rows[r];
-    // det3(u0, u1, u2) by its six Leibniz terms
-    m = expansion_add_product3(e, m, s, r3[0][0], r3[1][1], r3[2][2]);
-    m = expansion_add_product3(e, m, -s, r3[0][0], r3[1][2], r3[2][1]);
-    m = expansion_add_product3(e, m, -s, r3[0][1], r3[1][0], r3[2][2]);
-    m = expansion_add_product3(e, m, s, r3[0][1], r3[1][2], r3[2][0]);
-    m = expansion_add_product3(e, m, s, r3[0][2], r3[1][0], r3[2][1]);
-    m = expansion_add_product3(e, m, -s, r3[0][2], r3[1][1], r3[2][0]);
+    m = expansion_add_det3(e, m, s, r3[0], r3[1], r3[2]);
   }
-  if (m == 0) return 0;
-  return e[m - 1] > 0 ? 1 : -1;
+  return expansion_sign(e, m);
 }
 
 /// The same sign as orient3d_exact(), from a double evaluation whenever its error bound

@@ -52,6 +52,16 @@ inline void hull_point_extent(const double* pts, int d, int n, double* maxabs, d
 
 /// Centroid of the d + 1 points `simplex` (indices into packed d-dimensional points): a point
 /// strictly inside a non-degenerate simplex, used to orient facet normals outward.
+/// c = (x1 − x0) × (x2 − x0) for three 3-D points: twice the triangle's area times its
+/// right-hand unit normal.
+inline void triangle_cross(const double* x0, const double* x1, const double* x2, double* c) {
+  const double a0 = x1[0] - x0[0], a1 = x1[1] - x0[1], a2 = x1[2] - x0[2];
+  const double b0 = x2[0] - x0[0], b1 = x2[1] - x0[1], b2 = x2[2] - x0[2];
+  c[0] = a1 * b2 - a2 * b1;
+  c[1] = a2 * b0 - a0 * b2;
+  c[2] = a0 * b1 - a1 * b0;
+}
+
 inline void simplex_centroid(const double* pts, int d, const int* simplex, double* out) {
   for (int i = 0; i < d; ++i) {
     double s = 0;

@@ -266,18 +266,14 @@ class QuickhullEngine {
     const Real* x0 = point(v[0]);
     const Real* x1 = point(v[1]);
     const Real* x2 = point(v[2]);
-    Real a[3], b[3], e[3];
-    for (int i = 0; i < 3; ++i) {
-      a[i] = x1[i] - x0[i];
-      b[i] = x2[i] - x0[i];
-      e[i] = x2[i] - x1[i];
-    }
-    const Real c0 = a[1] * b[2] - a[2] * b[1], c1 = a[2] * b[0] - a[0] * b[2],
-               c2 = a[0] * b[1] - a[1] * b[0];
-    const Real cross = std::sqrt(c0 * c0 + c1 * c1 + c2 * c2);
-    const Real l2 =
-        std::max({a[0] * a[0] + a[1] * a[1] + a[2] * a[2], b[0] * b[0] + b[1] * b[1] + b[2] * b[2],
-                  e[0] * e[0] + e[1] * e[1] + e[2] * e[2]});
+    Real c[3];
+    triangle_cross(x0, x1, x2, c);
+    const Real cross = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    const auto dist2 = [](const Real* p, const Real* q) {
+      return (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+             (p[2] - q[2]) * (p[2] - q[2]);
+    };
+    const Real l2 = std::max({dist2(x1, x0), dist2(x2, x0), dist2(x2, x1)});
     const Real eps = std::numeric_limits<Real>::epsilon();
     fbound_[f] = cross > 0 ? 64 * eps * (2 * ext_radius_ * l2 / cross + ext_maxabs_)
                            : std::numeric_limits<Real>::infinity();
@@ -286,7 +282,7 @@ class QuickhullEngine {
     // rounding of a plane on thin input; the exact sign decides instead.
     if (cross > 0) {
       Real* n = mnormal(f);
-      const Real along = n[0] * c0 + n[1] * c1 + n[2] * c2;
+      const Real along = n[0] * c[0] + n[1] * c[1] + n[2] * c[2];
       if (along * fsign_[f] > 0) {
         for (int i = 0; i < 3; ++i) n[i] = -n[i];
         fb_[f] = -fb_[f];
