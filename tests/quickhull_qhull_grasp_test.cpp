@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <iterator>
 #include <random>
 #include <string>
 
@@ -107,14 +109,35 @@ TEST(QuickhullVsQhullGrasp, CoarseUserToleranceContainsEveryPointSeed8130Grasp36
   }
 }
 
-// Known failure, bug B5 (structure, open): float hulls vs Qhull facet by facet. Several of the
-// 25 sets still fail the checker (session 4 count, 8 of 25): merged-facet vertices off their plane
-// by up to 7 tol (#1, #14, #20), adjacent facets coplanar within tol/2 (#8, #23), a ridge in two
-// neighbours (#19), and #9's status. Re-enable when fixed.
-TEST(QuickhullVsQhullGrasp, DISABLED_RandomGraspsFloat) {
+// Float hulls vs Qhull facet by facet (bug B5, structure part). Before the merge by seed planes
+// (docs/quickhull.md, "Merging by seed planes") 8 of the 25 sets failed the checker: merged-facet
+// vertices up to 7 tol off their plane (#1, #14, #20), adjacent facets coplanar within tol/2 (#8,
+// #23), a ridge in two neighbours (#19). Three still fail (#11, #14, #19: a ridge in two
+// neighbours, a vertex on fewer than Dim-1 shared ridges), below. #9 has affine rank 5 within
+// the float tolerance; RandomGraspsFloatContainEveryPoint checks it.
+constexpr int kFloatStructureFailures[] = {11, 14, 19};
+
+bool is_float_structure_failure(int i) {
+  return std::find(std::begin(kFloatStructureFailures), std::end(kFloatStructureFailures), i) !=
+         std::end(kFloatStructureFailures);
+}
+
+TEST(QuickhullVsQhullGrasp, RandomGraspsFloat) {
   std::mt19937 rng{kSeed + 1};
   for (int i = 0; i < 25; ++i) {
     const TestGrasp g = random_grasp(rng);
+    if (i == 9 || is_float_structure_failure(i)) continue;
+    expect_grasp_matches_qhull<float>(
+        g.wrenches, g.description + " #" + std::to_string(i) + " (float)", float_compare_options());
+  }
+}
+
+// Known failures (bug B5, structure part, open): re-enable when fixed.
+TEST(QuickhullVsQhullGrasp, DISABLED_RandomGraspsFloatStructure) {
+  std::mt19937 rng{kSeed + 1};
+  for (int i = 0; i < 25; ++i) {
+    const TestGrasp g = random_grasp(rng);
+    if (!is_float_structure_failure(i)) continue;
     expect_grasp_matches_qhull<float>(
         g.wrenches, g.description + " #" + std::to_string(i) + " (float)", float_compare_options());
   }

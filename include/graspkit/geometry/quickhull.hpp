@@ -334,10 +334,12 @@ class QuickhullWorkspace {
     fold_.assign(static_cast<std::size_t>(s), 0);
     split_.assign(static_cast<std::size_t>(s), 0);
     orient_.assign(static_cast<std::size_t>(s), 2);  // 2: not computed yet
-    // 1. merge coplanar neighbours (an exact 3-D hull: plane-bounded region growing instead)
+    // 1. merge coplanar neighbours: region growing bounded by seed planes (an exact 3-D hull
+    //    and d >= 4), or the pairwise merge of coplanar neighbours (2-D)
     const bool exact = engine_.exact();
-    if (options.merge_coplanar && exact) group_exact3(tol);
-    if (options.merge_coplanar && !exact) {
+    const bool seeded = options.merge_coplanar && (exact || d >= 4);
+    if (seeded) group_by_seed_planes(d, tol, exact);
+    if (options.merge_coplanar && !seeded) {
       for (int a = 0; a < s; ++a) {
         const int f = simp_[a];
         const int* nb = engine_.fnbrs(f);
@@ -361,18 +363,7 @@ class QuickhullWorkspace {
           if (coplanar) {
             const int ra = find(a), rb = find(b);
             if (ra != rb) parent_[std::max(ra, rb)] = std::min(ra, rb);
-            // fold test: the opposite vertices must lie on opposite sides of the shared ridge
-            // inside the common plane, i.e. (-1)^k sgn D_f != (-1)^l sgn D_g (vertex lists
-            // sorted, so the ridge has the same order in both)
-            signed char& cf = orient_[static_cast<std::size_t>(a)];
-            signed char& cg = orient_[static_cast<std::size_t>(b)];
-            if (cf == 2) cf = static_cast<signed char>(orientation(f, d));
-            if (cg == 2) cg = static_cast<signed char>(orientation(g, d));
-            const int of = cf, og = cg;
-            if (of == 0 || og == 0 || ((k + l) % 2 == 0) == (of == og)) {
-              fold_[static_cast<std::size_t>(a)] = 1;
-              fold_[static_cast<std::size_t>(b)] = 1;
-            }
+            mark_fold(a, k, b, l, d);
           }
         }
       }
@@ -429,21 +420,26 @@ class QuickhullWorkspace {
         const int* gv = gv_.data() + b0;
         LD nrm[detail::kHullMaxDim];
         int sub[detail::kHullMaxDim] = {};
-        // an exact 3-D hull's group: the plane of its seed triangle, its union-find root
-        const int seed = exact ? find(gsimp_[group_begin_[g]]) : gsimp_[group_begin_[g]];
+        // a group grown from a seed: the plane of its seed simplex, its union-find root
+        const int seed = seeded ? find(gsimp_[group_begin_[g]]) : gsimp_[group_begin_[g]];
         const bool engine_plane =
             exact || (m == d && split_[static_cast<std::size_t>(gsimp_[group_begin_[g]])]);
-        if (m == d) {
-          for (int k = 0; k < d; ++k) sub[k] = gv[k];
-        } else {
-          select_subset(gv, m, d, sub);
-        }
-        if (engine_plane) {
+        if (seeded && !exact) {
+          // a group grown from a seed (d >= 4): the seed's plane, which holds every point
+          // and every vertex of the group within tol
+          const Real* ns = snormal_.data() + static_cast<std::size_t>(seed) * d;
+          for (int i = 0; i < d; ++i) nrm[i] = ns[i];
+        } else if (engine_plane) {
           // a simplex split off a non-coplanar group (below): its engine plane, which holds
           // every point within tol, not the plane through its vertices (a sliver's may tilt)
           const Real* ne = engine_.fnormal(simp_[seed]);
           for (int i = 0; i < d; ++i) nrm[i] = ne[i];
         } else {
+          if (m == d) {
+            for (int k = 0; k < d; ++k) sub[k] = gv[k];
+          } else {
+            select_subset(gv, m, d, sub);
+          }
           // double QR when the subset is well conditioned, long double otherwise
           Real ad[detail::kHullMaxDim * detail::kHullMaxDim];
           Real nd[detail::kHullMaxDim];
@@ -468,7 +464,7 @@ class QuickhullWorkspace {
         LD lo = 0, hi = 0;
         long_double_spread(gv, m, d, nrm, &lo, &hi);
         bool refit = false;
-        if (!exact && m > d && hi - lo > static_cast<LD>(tol) / 4) {
+        if (!seeded && m > d && hi - lo > static_cast<LD>(tol) / 4) {
           refit = true;
           LD mean[detail::kHullMaxDim] = {};
           for (int t = 0; t < m; ++t) {
@@ -492,8 +488,8 @@ class QuickhullWorkspace {
         }
         LD side = 0;
         for (int i = 0; i < d; ++i) side += nrm[i] * static_cast<LD>(c[i]);
-        LD off = hi;
-        if (side > 0.5L * (lo + hi)) {
+        LD off = seeded && !exact ? soffset_[static_cast<std::size_t>(seed)] : hi;
+        if (!(seeded && !exact) && side > 0.5L * (lo + hi)) {
           for (int i = 0; i < d; ++i) nrm[i] = -nrm[i];
           off = -lo;
         }
@@ -556,8 +552,8 @@ class QuickhullWorkspace {
         if (target < 0) continue;
         const int ra = find(gsimp_[group_begin_[g]]), rb = find(gsimp_[group_begin_[target]]);
         if (ra != rb) {
-          // (an exact hull's root is the seed whose plane the group takes: the target's)
-          if (exact)
+          // (a seeded group's root is the seed whose plane the group takes: the target's)
+          if (seeded)
             parent_[ra] = rb;
           else
             parent_[std::max(ra, rb)] = std::min(ra, rb);
@@ -627,31 +623,87 @@ class QuickhullWorkspace {
     hull_.volume_ = static_cast<Scalar>(vol);
   }
 
-  /// Step 1 for an exact 3-D hull (docs/quickhull.md, "Exact 3-D construction"): every
-  /// triangle's plane holds every input point (within rounding), so a group that takes the
-  /// plane of one of its triangles (its seed, the union-find root) contains the input, and it
-  /// is a true facet when all its vertices lie within tol of that plane. Seeds in order of
-  /// decreasing area grow over unassigned neighbours whose vertices lie within 0.99 tol of the
-  /// seed's plane; then adjacent groups merge while all vertices of one lie within 0.99 tol of
-  /// the other's plane. Afterwards no two adjacent groups can take either plane for both, so
-  /// each has a vertex deeper than 0.99 tol below the other's plane.
-  void group_exact3(Real tol) {
+  /// Fold test for coplanar neighbours a (ridge opposite its vertex k) and b (opposite l):
+  /// the opposite vertices must lie on opposite sides of the shared ridge inside the common
+  /// plane, i.e. (-1)^k sgn D_f != (-1)^l sgn D_g (vertex lists sorted, so the ridge has the
+  /// same order in both). A fold marks both simplices (step 8 then bounds the group's cone).
+  void mark_fold(int a, int k, int b, int l, int d) {
+    signed char& cf = orient_[static_cast<std::size_t>(a)];
+    signed char& cg = orient_[static_cast<std::size_t>(b)];
+    if (cf == 2) cf = static_cast<signed char>(orientation(simp_[a], d));
+    if (cg == 2) cg = static_cast<signed char>(orientation(simp_[b], d));
+    const int of = cf, og = cg;
+    if (of == 0 || og == 0 || ((k + l) % 2 == 0) == (of == og)) {
+      fold_[static_cast<std::size_t>(a)] = 1;
+      fold_[static_cast<std::size_t>(b)] = 1;
+    }
+  }
+
+  /// Step 1 by seed planes (docs/quickhull.md, "Merging by seed planes"). Every simplex's
+  /// plane holds every input point within tol (exactly, up to rounding, for an exact 3-D
+  /// hull), so a group that takes the plane of one of its simplices (its seed, the union-find
+  /// root) contains the input, and it is a true facet when all its vertices lie within tol of
+  /// that plane. Seeds in order of decreasing (d-1)-volume grow over unassigned neighbours
+  /// while the distances of the group's vertices to the seed's plane (and the plane itself,
+  /// distance 0) span at most 0.99 tol (exact: while every vertex lies within 0.99 tol below
+  /// it; nothing lies above); then adjacent groups merge while one's plane holds both in the
+  /// same way. Afterwards no two adjacent groups can take either plane for both.
+  void group_by_seed_planes(int d, Real tol, bool exact) {
     const int s = static_cast<int>(simp_.size());
     const Real tau = Real(0.99) * tol;
-    // true if every vertex of simplex b lies within tau below simplex a's plane
-    const auto holds = [&](int a, int b) {
-      const int* v = engine_.fverts(simp_[b]);
-      for (int k = 0; k < 3; ++k)
-        if (engine_.distance(simp_[a], engine_.point(v[k])) < -tau) return false;
+    if (!exact) {
+      snormal_.resize(static_cast<std::size_t>(s) * d);
+      soffset_.resize(static_cast<std::size_t>(s));
+    }
+    // distance of vertex x to seed a's plane (exact: the engine plane)
+    const auto dist = [&](int a, int x) {
+      if (exact) return engine_.distance(simp_[a], engine_.point(x));
+      const Real* nrm = snormal_.data() + static_cast<std::size_t>(a) * d;
+      const Real* y = engine_.point(x);
+      Real e = -soffset_[static_cast<std::size_t>(a)];
+      for (int i = 0; i < d; ++i) e += nrm[i] * y[i];
+      return e;
+    };
+    // extends [lo, hi], the distances of a group's vertices to seed a's plane, by vertex x;
+    // false (and [lo, hi] unchanged) if they would span more than tau
+    const auto fits = [&](int a, int x, Real* lo, Real* hi) {
+      const Real e = dist(a, x);
+      if (exact) return !(e < -tau);
+      const Real l = std::min(*lo, e), h = std::max(*hi, e);
+      if (h - l > tau) return false;
+      *lo = l;
+      *hi = h;
       return true;
+    };
+    // index of simplex a's vertex opposite the ridge it shares with neighbour f
+    const auto opposite = [&](int a, int f) {
+      const int* nb = engine_.fnbrs(simp_[a]);
+      int l = 0;
+      while (l < d && nb[l] != f) ++l;
+      GRASPKIT_DEMAND(l < d);
+      return engine_.fverts(simp_[a])[l];
     };
     order_.resize(static_cast<std::size_t>(s));
     area_.resize(static_cast<std::size_t>(s));
+    glo_.resize(static_cast<std::size_t>(s));
+    ghi_.resize(static_cast<std::size_t>(s));
     for (int a = 0; a < s; ++a) {
       const int* v = engine_.fverts(simp_[a]);
-      Real c[3];
-      detail::triangle_cross(engine_.point(v[0]), engine_.point(v[1]), engine_.point(v[2]), c);
-      area_[static_cast<std::size_t>(a)] = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+      Real size = 0;
+      if (d == 3) {
+        Real c[3];
+        detail::triangle_cross(engine_.point(v[0]), engine_.point(v[1]), engine_.point(v[2]), c);
+        size = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+      } else {  // (d-1)! times the (d-1)-volume: |det[n, v_1 - v_0, ..., v_{d-1} - v_0]|
+        Real m[detail::kHullMaxDim * detail::kHullMaxDim];
+        const Real* n = engine_.fnormal(simp_[a]);
+        const Real* x0 = engine_.point(v[0]);
+        for (int i = 0; i < d; ++i) m[i] = n[i];
+        for (int k = 1; k < d; ++k)
+          for (int i = 0; i < d; ++i) m[k * d + i] = engine_.point(v[k])[i] - x0[i];
+        size = std::abs(detail::small_determinant(m, d));
+      }
+      area_[static_cast<std::size_t>(a)] = size;
       order_[static_cast<std::size_t>(a)] = a;
       parent_[a] = -1;
     }
@@ -662,16 +714,30 @@ class QuickhullWorkspace {
     for (const int seed : order_) {
       if (parent_[seed] >= 0) continue;
       parent_[seed] = seed;
+      Real lo = 0, hi = 0;
+      if (!exact) {
+        seed_plane(seed, d, tol);
+        const int* v = engine_.fverts(simp_[seed]);
+        for (int k = 0; k < d; ++k) {
+          const Real e = dist(seed, v[k]);
+          lo = std::min(lo, e);
+          hi = std::max(hi, e);
+        }
+      }
       queue_.assign(1, seed);
       for (std::size_t i = 0; i < queue_.size(); ++i) {
-        const int* nb = engine_.fnbrs(simp_[queue_[i]]);
-        for (int k = 0; k < 3; ++k) {
+        const int f = simp_[queue_[i]];
+        const int* nb = engine_.fnbrs(f);
+        for (int k = 0; k < d; ++k) {
           const int b = loc_[nb[k]];
-          if (parent_[b] >= 0 || !holds(seed, b)) continue;
+          // b shares a ridge with the group: only its opposite vertex is new
+          if (parent_[b] >= 0 || !fits(seed, opposite(b, f), &lo, &hi)) continue;
           parent_[b] = seed;
           queue_.push_back(b);
         }
       }
+      glo_[static_cast<std::size_t>(seed)] = lo;
+      ghi_[static_cast<std::size_t>(seed)] = hi;
     }
     // merge adjacent groups while one's plane holds both (members listed by root)
     for (int pass = 0; pass < 16; ++pass) {
@@ -681,21 +747,32 @@ class QuickhullWorkspace {
       gsimp_.resize(static_cast<std::size_t>(s));
       cursor_.assign(group_begin_.begin(), group_begin_.end() - 1);
       for (int a = 0; a < s; ++a) gsimp_[static_cast<std::size_t>(cursor_[find(a)]++)] = a;
-      const auto group_holds = [&](int ra, int rb) {  // ra's plane holds all of group rb
-        for (int t = group_begin_[rb]; t < group_begin_[rb + 1]; ++t)
-          if (!holds(ra, gsimp_[t])) return false;
+      // ra's plane holds all of group rb; x (b's vertex opposite the shared ridge) first
+      const auto group_holds = [&](int ra, int rb, int x) {
+        Real lo = glo_[static_cast<std::size_t>(ra)], hi = ghi_[static_cast<std::size_t>(ra)];
+        if (!fits(ra, x, &lo, &hi)) return false;
+        for (int t = group_begin_[rb]; t < group_begin_[rb + 1]; ++t) {
+          const int* v = engine_.fverts(simp_[gsimp_[t]]);
+          for (int k = 0; k < d; ++k)
+            if (!fits(ra, v[k], &lo, &hi)) return false;
+        }
+        glo_[static_cast<std::size_t>(ra)] = lo;
+        ghi_[static_cast<std::size_t>(ra)] = hi;
         return true;
       };
       touched_.assign(static_cast<std::size_t>(s), 0);
       bool changed = false;
       for (int a = 0; a < s; ++a) {
-        const int* nb = engine_.fnbrs(simp_[a]);
-        for (int k = 0; k < 3; ++k) {
-          const int ra = find(a), rb = find(loc_[nb[k]]);
+        const int f = simp_[a];
+        const int* nb = engine_.fnbrs(f);
+        for (int k = 0; k < d; ++k) {
+          const int b = loc_[nb[k]];
+          if (b < a) continue;  // each pair once, both ways
+          const int ra = find(a), rb = find(b);
           if (ra == rb || touched_[ra] || touched_[rb]) continue;
-          if (group_holds(ra, rb)) {
+          if (group_holds(ra, rb, opposite(b, f))) {
             parent_[rb] = ra;
-          } else if (group_holds(rb, ra)) {
+          } else if (group_holds(rb, ra, engine_.fverts(f)[k])) {
             parent_[ra] = rb;
           } else {
             continue;
@@ -706,6 +783,51 @@ class QuickhullWorkspace {
       }
       if (!changed) break;
     }
+    if (exact) return;  // an exact hull's triangles do not fold
+    for (int a = 0; a < s; ++a) {
+      const int* nb = engine_.fnbrs(simp_[a]);
+      for (int k = 0; k < d; ++k) {
+        const int b = loc_[nb[k]];
+        if (b <= a || find(a) != find(b)) continue;
+        const int* bnb = engine_.fnbrs(simp_[b]);
+        int l = 0;
+        while (l < d && bnb[l] != simp_[a]) ++l;
+        GRASPKIT_DEMAND(l < d);
+        mark_fold(a, k, b, l, d);
+      }
+    }
+  }
+
+  /// The plane of seed simplex a for group_by_seed_planes (tolerance-based hull): its engine
+  /// plane when the simplex's vertices lie on it (within tol/64); otherwise (an engine plane
+  /// inherited from a neighbour, which may tilt by ~tol over a facet) the plane through its
+  /// vertices in double-double arithmetic, if that holds every input point within tol, else
+  /// the engine plane after all (a sliver's plane through its vertices may tilt).
+  void seed_plane(int a, int d, Real tol) {
+    const int f = simp_[a];
+    const int* v = engine_.fverts(f);
+    const Real* ne = engine_.fnormal(f);
+    Real* nrm = snormal_.data() + static_cast<std::size_t>(a) * d;
+    const Real* x0 = engine_.point(v[0]);
+    Real off = -engine_.distance(f, x0);
+    for (int i = 0; i < d; ++i) off += ne[i] * x0[i];
+    Real dev = 0;
+    for (int k = 0; k < d; ++k)
+      dev = std::max(dev, std::abs(engine_.distance(f, engine_.point(v[k]))));
+    for (int i = 0; i < d; ++i) nrm[i] = ne[i];
+    soffset_[static_cast<std::size_t>(a)] = off;
+    if (!(dev > tol / 64)) return;
+    long double acc[detail::kHullMaxDim];
+    accurate_normal(v, d, acc);
+    long double agree = 0;
+    for (int i = 0; i < d; ++i) agree += acc[i] * static_cast<long double>(ne[i]);
+    if (agree < 0)
+      for (int i = 0; i < d; ++i) acc[i] = -acc[i];
+    long double lo = 0, hi = 0;
+    long_double_spread(v, d, d, acc, &lo, &hi);
+    if (!plane_holds_points(acc, hi, d, tol)) return;
+    for (int i = 0; i < d; ++i) nrm[i] = static_cast<Real>(acc[i]);
+    soffset_[static_cast<std::size_t>(a)] = static_cast<Real>(hi);
   }
 
   /// Sign of D_f = det[n_f, v_1 - v_0, ..., v_{d-1} - v_0] over simplex f's sorted vertices
@@ -730,17 +852,22 @@ class QuickhullWorkspace {
     return det > bound ? 1 : det < -bound ? -1 : 0;
   }
 
-  /// True if no input point lies more than tol above group g's refit plane.
-  bool plane_contains_points(int g, int d, Real tol) const {
-    const long double* nrm = gnormal_.data() + static_cast<std::size_t>(g) * d;
-    const long double lim = goffset_[static_cast<std::size_t>(g)] + static_cast<long double>(tol);
+  /// True if no input point lies more than lim above the plane nrmᵀx = off (long double).
+  bool plane_holds_points(const long double* nrm, long double off, int d, Real lim) const {
+    const long double top = off + static_cast<long double>(lim);
     for (int q = 0; q < engine_.num_points(); ++q) {
       const Real* x = engine_.point(q);
       long double e = 0;
       for (int i = 0; i < d; ++i) e += nrm[i] * static_cast<long double>(x[i]);
-      if (e > lim) return false;
+      if (e > top) return false;
     }
     return true;
+  }
+
+  /// True if no input point lies more than tol above group g's refit plane.
+  bool plane_contains_points(int g, int d, Real tol) const {
+    return plane_holds_points(gnormal_.data() + static_cast<std::size_t>(g) * d,
+                              goffset_[static_cast<std::size_t>(g)], d, tol);
   }
 
   /// Distance from the interior point c to group g's plane (b - n^T c > 0).
@@ -954,8 +1081,10 @@ class QuickhullWorkspace {
   std::vector<unsigned char> split_;  // per simplex: split off a non-coplanar group
   std::vector<int> bad_;              // groups to split in this pass
   std::vector<signed char> orient_;
-  std::vector<int> order_, queue_;  // group_exact3: seeds by area, region-growing queue
-  std::vector<Real> area_;          // group_exact3: squared doubled area per simplex
+  std::vector<int> order_, queue_;       // group_by_seed_planes: seeds by size, growing queue
+  std::vector<Real> area_;               // group_by_seed_planes: (d-1)-volume measure per simplex
+  std::vector<Real> glo_, ghi_;          // group_by_seed_planes: per root, its vertices' distances
+  std::vector<Real> snormal_, soffset_;  // group_by_seed_planes: seed planes (d >= 4)
   std::vector<unsigned char> touched_;
 };
 
