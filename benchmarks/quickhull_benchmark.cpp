@@ -10,11 +10,14 @@
 //   Eps_*      : Ferrari–Canny ε (min facet offset) and force-closure verdict of 6-D sets
 //                (Quickhull, origin_query exact ε and early-exit verdict, quality API)
 //   Hull3D_*   : full 3-D hull of 10^3..10^5 points (ball, sphere, cube, and a cube surface
-//                with Gaussian noise 1e-13, nearly coplanar at the hull tolerance: the input
-//                that runs graspkit's repair pass, docs/known_hull_bugs.md)
+//                with Gaussian noise 1e-13, nearly coplanar at the hull tolerance, bug B8 of
+//                docs/known_hull_bugs.md)
+//   HullMesh_* : full 3-D hull of the vertices of five YCB meshes (../shared/meshes; skipped
+//                with an error message when absent)
 
 #include <benchmark/benchmark.h>
 
+#include <iterator>
 #include <random>
 #include <string>
 #include <vector>
@@ -23,6 +26,7 @@
 #include "graspkit/geometry/quickhull.hpp"
 #include "graspkit/quality/ferrari_canny.hpp"
 #include "graspkit/quality/force_closure.hpp"
+#include "support/obj_vertices.hpp"
 #include "support/point_sets.hpp"
 #include "support/qhull_oracle.hpp"
 
@@ -206,6 +210,58 @@ void hull3_args(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(Hull3D_Qhull)->Apply(hull3_args);
 BENCHMARK(Hull3D_Graspkit)->Apply(hull3_args);
+
+// --- 3-D hulls of real meshes (../shared/meshes; skipped when absent) -------------------------
+
+const char* const kMeshNames[] = {"mustard_bottle", "power_drill", "banana", "cracker_box",
+                                  "tomato_soup_can"};
+
+/// The vertices of YCB mesh `state.range(0)`, or nullptr (and the benchmark skipped).
+const Case3* mesh_case(benchmark::State& state) {
+  static std::vector<Case3> cache(std::size(kMeshNames));
+  const auto i = static_cast<std::size_t>(state.range(0));
+  Case3& c = cache[i];
+  if (c.p.cols() == 0) {
+    c.name = kMeshNames[i];
+    c.p = graspkit::test::read_obj_vertices(graspkit::test::shared_mesh_dir() + "/ycb/" + c.name +
+                                            ".obj");
+  }
+  if (c.p.cols() < 4) {
+    state.SkipWithError("shared meshes not found");
+    return nullptr;
+  }
+  state.SetLabel(c.name + "_" + std::to_string(c.p.cols()));
+  return &c;
+}
+
+void HullMesh_Qhull(benchmark::State& state) {
+  const Case3* c = mesh_case(state);
+  if (!c) return;
+  int facets = 0;
+  for (auto _ : state) {
+    std::vector<double> coords(c->p.data(), c->p.data() + c->p.size());
+    graspkit::test::detail::QhullRun run(false);
+    run.run(3, static_cast<int>(c->p.cols()), coords.data(), "qhull");
+    facets = run.qh()->num_facets;
+    benchmark::DoNotOptimize(facets);
+  }
+  state.counters["facets"] = facets;
+}
+
+void HullMesh_Graspkit(benchmark::State& state) {
+  const Case3* c = mesh_case(state);
+  if (!c) return;
+  graspkit::QuickhullWorkspace<double, 3> ws;
+  int facets = 0;
+  for (auto _ : state) {
+    facets = ws.compute(c->p).num_facets();
+    benchmark::DoNotOptimize(facets);
+  }
+  state.counters["facets"] = facets;
+}
+
+BENCHMARK(HullMesh_Qhull)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(HullMesh_Graspkit)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -126,7 +126,7 @@ TEST(QuickhullVsQhullGrasp, RandomGraspsFloat) {
   std::mt19937 rng{kSeed + 1};
   for (int i = 0; i < 25; ++i) {
     const TestGrasp g = random_grasp(rng);
-    if (i == 9 || is_float_structure_failure(i)) continue;
+    if (i == 9 || is_float_structure_failure(i) || !run_case(i)) continue;
     expect_grasp_matches_qhull<float>(
         g.wrenches, g.description + " #" + std::to_string(i) + " (float)", float_compare_options());
   }

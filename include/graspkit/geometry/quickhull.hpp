@@ -606,13 +606,11 @@ class QuickhullWorkspace {
     for (int g = 0; g < num_groups; ++g) {
       Real cones = 0;
       for (int t = group_begin_[g]; t < group_begin_[g + 1]; ++t) {
-        const int* v = engine_.fverts(simp_[gsimp_[t]]);
-        Real m[detail::kHullMaxDim * detail::kHullMaxDim];
-        for (int k = 0; k < d; ++k) {
-          const Real* x = engine_.point(v[k]);
-          for (int i = 0; i < d; ++i) m[k * d + i] = x[i] - c[i];
+        if (seeded && !exact) {  // |det| computed by group_by_seed_planes
+          cones += area_[static_cast<std::size_t>(gsimp_[t])] / fact;
+          continue;
         }
-        cones += std::abs(detail::small_determinant(m, d)) / fact;
+        cones += simplex_cone(gsimp_[t], d, c) / fact;
       }
       bool folded = false;
       for (int t = group_begin_[g]; t < group_begin_[g + 1] && !folded; ++t)
@@ -643,7 +641,8 @@ class QuickhullWorkspace {
   /// plane holds every input point within tol (exactly, up to rounding, for an exact 3-D
   /// hull), so a group that takes the plane of one of its simplices (its seed, the union-find
   /// root) contains the input, and it is a true facet when all its vertices lie within tol of
-  /// that plane. Seeds in order of decreasing (d-1)-volume grow over unassigned neighbours
+  /// that plane. Seeds in order of decreasing size (area in 3-D; in 4-D and up the volume of
+  /// the cone from the interior point, which step 8 reuses) grow over unassigned neighbours
   /// while the distances of the group's vertices to the seed's plane (and the plane itself,
   /// distance 0) span at most 0.99 tol (exact: while every vertex lies within 0.99 tol below
   /// it; nothing lies above); then adjacent groups merge while one's plane holds both in the
@@ -694,14 +693,8 @@ class QuickhullWorkspace {
         Real c[3];
         detail::triangle_cross(engine_.point(v[0]), engine_.point(v[1]), engine_.point(v[2]), c);
         size = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
-      } else {  // (d-1)! times the (d-1)-volume: |det[n, v_1 - v_0, ..., v_{d-1} - v_0]|
-        Real m[detail::kHullMaxDim * detail::kHullMaxDim];
-        const Real* n = engine_.fnormal(simp_[a]);
-        const Real* x0 = engine_.point(v[0]);
-        for (int i = 0; i < d; ++i) m[i] = n[i];
-        for (int k = 1; k < d; ++k)
-          for (int i = 0; i < d; ++i) m[k * d + i] = engine_.point(v[k])[i] - x0[i];
-        size = std::abs(detail::small_determinant(m, d));
+      } else {  // d! times the volume of the cone from the interior point (step 8 reuses it)
+        size = simplex_cone(a, d, engine_.interior());
       }
       area_[static_cast<std::size_t>(a)] = size;
       order_[static_cast<std::size_t>(a)] = a;
@@ -796,6 +789,18 @@ class QuickhullWorkspace {
         mark_fold(a, k, b, l, d);
       }
     }
+  }
+
+  /// |det[v_1 - c, ..., v_d - c]| over simplex a's vertices: d! times the volume of its cone
+  /// from c.
+  Real simplex_cone(int a, int d, const Real* c) const {
+    const int* v = engine_.fverts(simp_[a]);
+    Real m[detail::kHullMaxDim * detail::kHullMaxDim];
+    for (int k = 0; k < d; ++k) {
+      const Real* x = engine_.point(v[k]);
+      for (int i = 0; i < d; ++i) m[k * d + i] = x[i] - c[i];
+    }
+    return std::abs(detail::small_determinant(m, d));
   }
 
   /// The plane of seed simplex a for group_by_seed_planes (tolerance-based hull): its engine
@@ -1082,7 +1087,7 @@ class QuickhullWorkspace {
   std::vector<int> bad_;              // groups to split in this pass
   std::vector<signed char> orient_;
   std::vector<int> order_, queue_;       // group_by_seed_planes: seeds by size, growing queue
-  std::vector<Real> area_;               // group_by_seed_planes: (d-1)-volume measure per simplex
+  std::vector<Real> area_;               // group_by_seed_planes: size of each simplex
   std::vector<Real> glo_, ghi_;          // group_by_seed_planes: per root, its vertices' distances
   std::vector<Real> snormal_, soffset_;  // group_by_seed_planes: seed planes (d >= 4)
   std::vector<unsigned char> touched_;
