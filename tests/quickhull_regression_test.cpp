@@ -248,6 +248,21 @@ TEST(QuickhullRegression, NoisyCubeSurface100kSeed788) {
   expect_true_hull(P, ws, ws.compute(P), "seed 788");
 }
 
+// Known failure, bug B10 (open, found in session 8; docs/known_hull_bugs.md): the 4-D cube
+// surface with noise 1e-13 (~3 tol) collapses like the 3-D one did (B8): from 1000 points on,
+// the tolerance-based build keeps one facet and skips every point (reported only by
+// num_skipped_points(); the status is kOk), and 2000 points take ~10 s. Re-enable when fixed.
+TEST(QuickhullRegression, DISABLED_NoisyCubeSurface4D) {
+  std::mt19937 rng(3);
+  const Eigen::MatrixXd P = near_coplanar_points(4, 1000, rng, 1e-13);
+  QuickhullWorkspace<double, Eigen::Dynamic> ws;
+  const auto& hull = ws.compute(P);
+  ASSERT_EQ(hull.status(), HullStatus::kOk);
+  EXPECT_EQ(ws.num_skipped_points(), 0);
+  EXPECT_GE(hull.num_facets(), 8);
+  EXPECT_LE(detail::hull_max_excess(hull.normals(), hull.offsets(), P), hull.tolerance());
+}
+
 }  // namespace
 }  // namespace test
 }  // namespace graspkit
