@@ -50,8 +50,6 @@ inline void hull_point_extent(const double* pts, int d, int n, double* maxabs, d
   *radius = std::sqrt(r2);
 }
 
-/// Centroid of the d + 1 points `simplex` (indices into packed d-dimensional points): a point
-/// strictly inside a non-degenerate simplex, used to orient facet normals outward.
 /// c = (x1 − x0) × (x2 − x0) for three 3-D points: twice the triangle's area times its
 /// right-hand unit normal.
 inline void triangle_cross(const double* x0, const double* x1, const double* x2, double* c) {
@@ -62,6 +60,8 @@ inline void triangle_cross(const double* x0, const double* x1, const double* x2,
   c[2] = a0 * b1 - a1 * b0;
 }
 
+/// Centroid of the d + 1 points `simplex` (indices into packed d-dimensional points): a point
+/// strictly inside a non-degenerate simplex, used to orient facet normals outward.
 inline void simplex_centroid(const double* pts, int d, const int* simplex, double* out) {
   for (int i = 0; i < d; ++i) {
     double s = 0;
