@@ -92,6 +92,23 @@ void Eps_GraspkitQuickhull(benchmark::State& state) {
   state.counters["facets"] = facets;
 }
 
+// The exact construction forced (QuickhullOptions::exact_construction): its cost on grasp sets,
+// whose default path never needs it.
+void Eps_GraspkitQuickhullExact(benchmark::State& state) {
+  const Case& c = wrench_case(state);
+  graspkit::QuickhullWorkspace<double, 6> ws;
+  graspkit::QuickhullOptions<double> exact;
+  exact.exact_construction = true;
+  int facets = 0;
+  for (auto _ : state) {
+    const auto& h = ws.compute(c.w, exact);
+    double e = h.min_offset();
+    benchmark::DoNotOptimize(e);
+    facets = h.num_facets();
+  }
+  state.counters["facets"] = facets;
+}
+
 void Eps_GraspkitFerrariCanny(benchmark::State& state) {
   const Case& c = wrench_case(state);
   for (auto _ : state) {
@@ -144,6 +161,7 @@ void wrench_args(benchmark::internal::Benchmark* b) {
 BENCHMARK(Eps_Qhull)->Apply(wrench_args);
 BENCHMARK(Eps_QhullTriangulated)->Apply(wrench_args);
 BENCHMARK(Eps_GraspkitQuickhull)->Apply(wrench_args);
+BENCHMARK(Eps_GraspkitQuickhullExact)->Apply(wrench_args);
 BENCHMARK(Eps_GraspkitOriginQuery)->Apply(wrench_args);
 BENCHMARK(Eps_GraspkitOriginQueryVerdict)->Apply(wrench_args);
 BENCHMARK(Eps_GraspkitFerrariCanny)->Apply(wrench_args);
@@ -175,14 +193,21 @@ const Case3& case3(benchmark::State& state) {
   return c;
 }
 
+/// Qhull's default hull of the columns of p (copied into Qhull's layout inside the timed
+/// region, as a caller holding an Eigen matrix would); returns its facet count.
+template <typename Derived>
+int qhull_facet_count(const Eigen::MatrixBase<Derived>& p) {
+  std::vector<double> coords(p.derived().data(), p.derived().data() + p.size());
+  graspkit::test::detail::QhullRun run(false);
+  run.run(static_cast<int>(p.rows()), static_cast<int>(p.cols()), coords.data(), "qhull");
+  return run.qh()->num_facets;
+}
+
 void Hull3D_Qhull(benchmark::State& state) {
   const Case3& c = case3(state);
   int facets = 0;
   for (auto _ : state) {
-    std::vector<double> coords(c.p.data(), c.p.data() + c.p.size());
-    graspkit::test::detail::QhullRun run(false);
-    run.run(3, static_cast<int>(c.p.cols()), coords.data(), "qhull");
-    facets = run.qh()->num_facets;
+    facets = qhull_facet_count(c.p);
     benchmark::DoNotOptimize(facets);
   }
   state.counters["facets"] = facets;
@@ -210,6 +235,55 @@ void hull3_args(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(Hull3D_Qhull)->Apply(hull3_args);
 BENCHMARK(Hull3D_Graspkit)->Apply(hull3_args);
+
+// --- 4-D to 6-D noisy cube surfaces (bug B10's family) ----------------------------------------
+// Points on the surface of [-1, 1]^d with noise 1e-13 (~3 tol): the tolerance-based build stops
+// at its first merged insertion and the exact construction in d dimensions takes over (4-D,
+// 5-D); the 6-D set completes on the fast path.
+
+struct CaseNd {
+  std::string name;
+  Eigen::MatrixXd p;
+};
+
+const CaseNd& case_nd(benchmark::State& state) {
+  static std::vector<CaseNd> cache(3);
+  const int which = static_cast<int>(state.range(0));
+  CaseNd& c = cache[static_cast<std::size_t>(which)];
+  if (c.p.cols() == 0) {
+    const int dims[] = {4, 5, 6}, sizes[] = {1000, 300, 120};
+    std::mt19937 rng{3};
+    c.p = graspkit::test::near_coplanar_points(dims[which], sizes[which], rng, 1e-13);
+    c.name =
+        "noisy_cube_surface_" + std::to_string(dims[which]) + "d_" + std::to_string(sizes[which]);
+  }
+  state.SetLabel(c.name);
+  return c;
+}
+
+void HullNoisyNd_Qhull(benchmark::State& state) {
+  const CaseNd& c = case_nd(state);
+  int facets = 0;
+  for (auto _ : state) {
+    facets = qhull_facet_count(c.p);
+    benchmark::DoNotOptimize(facets);
+  }
+  state.counters["facets"] = facets;
+}
+
+void HullNoisyNd_Graspkit(benchmark::State& state) {
+  const CaseNd& c = case_nd(state);
+  graspkit::QuickhullWorkspace<double, Eigen::Dynamic> ws;
+  int facets = 0;
+  for (auto _ : state) {
+    facets = ws.compute(c.p).num_facets();
+    benchmark::DoNotOptimize(facets);
+  }
+  state.counters["facets"] = facets;
+}
+
+BENCHMARK(HullNoisyNd_Qhull)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(HullNoisyNd_Graspkit)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
 // --- 3-D hulls of real meshes (../shared/meshes; skipped when absent) -------------------------
 
@@ -239,10 +313,7 @@ void HullMesh_Qhull(benchmark::State& state) {
   if (!c) return;
   int facets = 0;
   for (auto _ : state) {
-    std::vector<double> coords(c->p.data(), c->p.data() + c->p.size());
-    graspkit::test::detail::QhullRun run(false);
-    run.run(3, static_cast<int>(c->p.cols()), coords.data(), "qhull");
-    facets = run.qh()->num_facets;
+    facets = qhull_facet_count(c->p);
     benchmark::DoNotOptimize(facets);
   }
   state.counters["facets"] = facets;

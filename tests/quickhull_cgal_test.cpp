@@ -235,6 +235,64 @@ TEST(QuickhullVsCgal, DISABLED_NearCoplanar4DNoiseAboveTolerance) {
   }
 }
 
+// The exact construction in d dimensions (QuickhullEngine::build_exact, docs/quickhull.md): its
+// simplicial hull is the exact hull, so the vertices of its simplices are CGAL's extreme points
+// plus, possibly, points exactly on the exact boundary, on every 4-D near-coplanar set (the B4
+// case included) and on exactly coplanar 4-D and 5-D sets. (The hull object's vertices() drop
+// vertices whose incident normals span R^d only within tol, step 5.) Merged
+// (QuickhullOptions::exact_construction), every exact vertex lies within tol of the hull and ε is
+// CGAL's within 4 tol.
+TEST(QuickhullVsCgal, ExactConstructionGivesTheExactVertices) {
+  std::vector<std::pair<std::string, Eigen::MatrixXd>> sets;
+  for (const auto& c : near_coplanar_cases())
+    if (c.dim == 4) sets.emplace_back(c.what, c.points);
+  std::mt19937 rng{kSeed + 4};
+  sets.emplace_back("cube surface 4-D", cube_surface_points(4, 40, rng));
+  sets.emplace_back("cross polytope 5-D", cross_polytope_points(5));
+  sets.emplace_back("4-D noise 1e-13, no corners", near_coplanar_points(4, 60, rng, 1e-13));
+  for (const auto& [what, p] : sets) {
+    const ExactHull ex = exact_hull(p);
+    const int d = static_cast<int>(p.rows());
+    ASSERT_EQ(ex.rank, d) << what;
+    graspkit::detail::QuickhullEngine<Eigen::Dynamic> e;
+    e.load(p);
+    ASSERT_EQ(e.compute_rank(1e-13), d) << what;
+    ASSERT_TRUE(e.build_exact(1e-13)) << what;
+    std::vector<int> verts;
+    for (int f = 0; f < e.facet_capacity(); ++f)
+      if (e.alive(f)) verts.insert(verts.end(), e.fverts(f), e.fverts(f) + d);
+    std::sort(verts.begin(), verts.end());
+    verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
+    const std::vector<int> rep = detail::duplicate_representatives(p);
+    const std::vector<int> gv = detail::canonical(verts, rep);
+    // every extreme point is a vertex; a vertex that is not extreme lies exactly on the exact
+    // hull's boundary (a point inserted while outside, later left in a face's relative
+    // interior, e.g. a face point without noise), which merging drops
+    for (const int v : ex.extreme)
+      EXPECT_TRUE(std::binary_search(gv.begin(), gv.end(), v)) << what << ": extreme " << v;
+    for (const int v : gv) {
+      if (std::binary_search(ex.extreme.begin(), ex.extreme.end(), v)) continue;
+      bool on_boundary = false;
+      for (const auto& c : ex.planes) {
+        FT value = c[static_cast<std::size_t>(d)];
+        for (int i = 0; i < d; ++i) value += c[static_cast<std::size_t>(i)] * FT(p(i, v));
+        on_boundary |= value == 0;
+      }
+      EXPECT_TRUE(on_boundary) << what << ": vertex " << v
+                               << " is neither extreme nor on the boundary";
+    }
+    QuickhullOptions<double> merged;
+    merged.exact_construction = true;
+    const auto m = quickhull<double, Eigen::Dynamic>(p, merged);
+    ASSERT_EQ(m.status(), HullStatus::kOk) << what;
+    const double tol = m.tolerance();
+    for (const int v : ex.extreme)
+      EXPECT_LE(((m.normals().transpose() * p.col(v)) - m.offsets()).maxCoeff(), tol)
+          << what << ": exact vertex " << v << " outside";
+    EXPECT_NEAR(m.min_offset(), ex.epsilon, 4 * tol) << what;
+  }
+}
+
 TEST(QuickhullVsCgal, RankDeficientSetsExactRank) {
   std::mt19937 rng{kSeed + 2};
   expect_matches_exact(two_hard_finger_rank5(), "two hard fingers", false);

@@ -248,19 +248,62 @@ TEST(QuickhullRegression, NoisyCubeSurface100kSeed788) {
   expect_true_hull(P, ws, ws.compute(P), "seed 788");
 }
 
-// Known failure, bug B10 (open, found in session 8; docs/known_hull_bugs.md): the 4-D cube
-// surface with noise 1e-13 (~3 tol) collapses like the 3-D one did (B8): from 1000 points on,
-// the tolerance-based build keeps one facet and skips every point (reported only by
-// num_skipped_points(); the status is kOk), and 2000 points take ~10 s. Re-enable when fixed.
-TEST(QuickhullRegression, DISABLED_NoisyCubeSurface4D) {
-  std::mt19937 rng(3);
-  const Eigen::MatrixXd P = near_coplanar_points(4, 1000, rng, 1e-13);
+// Bug B10 (found in session 8): the cube surface [-1, 1]^d with noise 1e-13 (~3 tol) collapsed
+// in 4-D like the 3-D one did (B8): from 1000 points on, the tolerance-based build kept one facet
+// and skipped every point (status kOk, only num_skipped_points() told), and 2000 points of
+// another stream took ~10 s. Since session 9 the tolerance-based build stops at its first
+// merged insertion in 4-D and up and the exact construction takes over (docs/quickhull.md,
+// "Exact construction in d dimensions"). A true hull: nothing skipped, every point within tol
+// of every facet, every facet vertex within tol of its plane, the vertices reaching as far as
+// the input along every coordinate direction, and Qhull's volume.
+/// The checks above for P's hull with `options`.
+void expect_true_hull_nd(const Eigen::MatrixXd& P, const QuickhullOptions<double>& options,
+                         const std::string& what) {
+  const int dim = static_cast<int>(P.rows());
   QuickhullWorkspace<double, Eigen::Dynamic> ws;
-  const auto& hull = ws.compute(P);
-  ASSERT_EQ(hull.status(), HullStatus::kOk);
-  EXPECT_EQ(ws.num_skipped_points(), 0);
-  EXPECT_GE(hull.num_facets(), 8);
-  EXPECT_LE(detail::hull_max_excess(hull.normals(), hull.offsets(), P), hull.tolerance());
+  const auto& hull = ws.compute(P, options);
+  ASSERT_EQ(hull.status(), HullStatus::kOk) << what;
+  EXPECT_EQ(ws.num_skipped_points(), 0) << what;
+  EXPECT_GE(hull.num_facets(), 2 * dim) << what;
+  const double tol = hull.tolerance();
+  EXPECT_LE(detail::hull_max_excess(hull.normals(), hull.offsets(), P), tol) << what;
+  int off_plane = 0;
+  for (int f = 0; f < hull.num_facets(); ++f)
+    for (const int v : hull.facet_vertices()[f])
+      off_plane += std::abs(hull.normals().col(f).dot(P.col(v)) - hull.offsets()(f)) > tol;
+  EXPECT_EQ(off_plane, 0) << what << ": facet vertices more than tol off their plane";
+  for (int i = 0; i < dim; ++i) {
+    double lo = 1e300, hi = -1e300;
+    for (const int v : hull.vertices()) {
+      lo = std::min(lo, P(i, v));
+      hi = std::max(hi, P(i, v));
+    }
+    EXPECT_LE(P.row(i).maxCoeff() - hi, 2 * tol) << what << ", axis " << i;
+    EXPECT_LE(lo - P.row(i).minCoeff(), 2 * tol) << what << ", axis " << i;
+  }
+  const QhullHull q = qhull_hull(P);
+  ASSERT_TRUE(q.ok()) << what << ": " << q.message;
+  EXPECT_NEAR(hull.volume(), q.volume, 1e-9 * q.volume) << what;
+  EXPECT_LE(hull.volume(), std::pow(2.0, dim)) << what;
+}
+
+TEST(QuickhullRegression, NoisyCubeSurfaces4DTo6D) {
+  struct Case {
+    int dim, n;
+    unsigned seed;
+    bool exact;
+  };
+  // 6-D, 120 points: the tolerance-based build completes there; its volume was 1.7e-5
+  // (relative) too large before session 9 (bug B11: folds missed, cones counted twice)
+  for (const Case c : {Case{4, 1000, 3, false}, Case{4, 2000, 4, false}, Case{5, 300, 3, false},
+                       Case{6, 120, 3, false}, Case{6, 120, 3, true}}) {
+    std::mt19937 rng(c.seed);
+    QuickhullOptions<double> o;
+    o.exact_construction = c.exact;
+    expect_true_hull_nd(near_coplanar_points(c.dim, c.n, rng, 1e-13), o,
+                        std::to_string(c.dim) + "-D, " + std::to_string(c.n) + " points" +
+                            (c.exact ? ", exact" : ""));
+  }
 }
 
 }  // namespace

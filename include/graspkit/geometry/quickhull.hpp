@@ -53,6 +53,12 @@ struct QuickhullOptions {
   bool merge_coplanar = true;
   /// Build subspace_hull() for lower-dimensional input.
   bool compute_subspace_hull = true;
+  /// In 4-D and up, build the simplicial hull with exact orientation signs from the start
+  /// (docs/quickhull.md, "Exact construction in d dimensions") instead of only where the
+  /// tolerance-based build leaves points outside or collapses. Exact on any input, and slower
+  /// on near-degenerate sets (grasp wrench sets), whose exact triangulation has many more
+  /// simplices. 3-D hulls are always exact; 2-D hulls never need it.
+  bool exact_construction = false;
 };
 
 template <typename Scalar, int Dim>
@@ -247,19 +253,63 @@ class QuickhullWorkspace {
   /// turns a build that collapsed while its planes still contain every point (bug B8,
   /// docs/known_hull_bugs.md) into a reported failure (num_skipped_points()) instead of a
   /// silent one.
-  int beyond_vertex_support(Real tol) const {
+  int beyond_vertex_support(Real tol) const { return support_shortfall(hull_.vertices_, tol); }
+
+  /// The largest number of input points more than 2 tol beyond the reach of `vertices` along
+  /// one of the 2d coordinate directions.
+  int support_shortfall(const std::vector<int>& vertices, Real tol) const {
     const int d = engine_.dim();
     const int n = engine_.num_points();
     int worst = 0;
     for (int i = 0; i < d; ++i)
       for (const Real s : {Real(1), Real(-1)}) {
         Real reach = -std::numeric_limits<Real>::infinity();
-        for (const int v : hull_.vertices_) reach = std::max(reach, s * engine_.point(v)[i]);
+        for (const int v : vertices) reach = std::max(reach, s * engine_.point(v)[i]);
         int beyond = 0;
         for (int j = 0; j < n; ++j) beyond += s * engine_.point(j)[i] > reach + 2 * tol ? 1 : 0;
         worst = std::max(worst, beyond);
       }
     return worst;
+  }
+
+  /// The tolerance-based simplicial build at tol; returns the number of points it left more
+  /// than tol outside. Fallback (docs/quickhull.md, step 4): with a tolerance far above the
+  /// double arithmetic of the engine (float input, or a large user tolerance) an insertion can
+  /// see a facet as both visible and coplanar and leave points outside that no repair can add
+  /// (bug B5). The simplicial hull is then rebuilt at the double-precision tolerance (the
+  /// default of a double hull, initial simplex included), which the engine's arithmetic
+  /// resolves; extract() still merges and reports with `tol`. Kept if it leaves fewer points
+  /// more than tol outside, else the first build is redone.
+  /// With `stop_before_merging` (4-D and up, where the exact construction takes over) the
+  /// build gives up at the first insertion that needs merging, and is not retried.
+  int tolerance_build(Real tol, Real radius, Real maxabs, int d, bool stop_before_merging) {
+    engine_.set_stop_before_merging(stop_before_merging);
+    int skipped = engine_.build(tol);
+    if (skipped == 0 || engine_.exhausted()) return skipped;
+    const Real fine = detail::hull_distance_tolerance(
+        0, Real(64) * std::numeric_limits<Real>::epsilon(), radius, maxabs, d);
+    if (fine < tol && engine_.compute_rank(fine) == d) {
+      engine_.build(fine);
+      const int again = engine_.count_outside(tol);  // skipped at the promised tolerance
+      if (again < skipped) {
+        skipped = again;
+      } else {
+        engine_.compute_rank(tol);
+        skipped = engine_.build(tol);
+      }
+    }
+    return skipped;
+  }
+
+  /// beyond_vertex_support() over the vertices of the engine's simplicial hull (before
+  /// extract()): nonzero when the build collapsed (bug B10).
+  int simplicial_support_shortfall(Real tol) {
+    int facets = 0;
+    const int stamp = engine_.stamp_vertices(&facets);
+    scratch_vertices_.clear();
+    for (int v = 0; v < engine_.num_points(); ++v)
+      if (engine_.vertex_stamp(v) == stamp) scratch_vertices_.push_back(v);
+    return support_shortfall(scratch_vertices_, tol);
   }
 
   /// Runs on the loaded engine; forced_tol > 0 overrides the options' tolerance.
@@ -347,10 +397,7 @@ class QuickhullWorkspace {
           const int g = nb[k];
           const int b = loc_[g];
           if (b <= a) continue;
-          const int* gnb = engine_.fnbrs(g);
-          int l = 0;
-          while (l < d && gnb[l] != f) ++l;
-          GRASPKIT_DEMAND(l < d);
+          const int l = ridge_slot(g, f);
           const Real da = engine_.distance(g, engine_.point(engine_.fverts(f)[k]));
           const Real db = engine_.distance(f, engine_.point(engine_.fverts(g)[l]));
           bool coplanar = std::abs(da) <= tol && std::abs(db) <= tol;
@@ -419,22 +466,23 @@ class QuickhullWorkspace {
         const int m = b1 - b0;
         const int* gv = gv_.data() + b0;
         LD nrm[detail::kHullMaxDim];
-        int sub[detail::kHullMaxDim] = {};
         // a group grown from a seed: the plane of its seed simplex, its union-find root
         const int seed = seeded ? find(gsimp_[group_begin_[g]]) : gsimp_[group_begin_[g]];
-        const bool engine_plane =
-            exact || (m == d && split_[static_cast<std::size_t>(gsimp_[group_begin_[g]])]);
-        if (seeded && !exact) {
+        // the seed plane of a tolerance-based group (d >= 4), kept with its offset
+        const bool seed_plane_kept = seeded && !exact;
+        if (seed_plane_kept) {
           // a group grown from a seed (d >= 4): the seed's plane, which holds every point
           // and every vertex of the group within tol
           const Real* ns = snormal_.data() + static_cast<std::size_t>(seed) * d;
           for (int i = 0; i < d; ++i) nrm[i] = ns[i];
-        } else if (engine_plane) {
-          // a simplex split off a non-coplanar group (below): its engine plane, which holds
-          // every point within tol, not the plane through its vertices (a sliver's may tilt)
+        } else if (exact || (m == d && split_[static_cast<std::size_t>(gsimp_[group_begin_[g]])])) {
+          // an exact hull's group, or a simplex split off a non-coplanar group (below): the
+          // engine plane, which holds every point within tol, not the plane through its
+          // vertices (a sliver's may tilt)
           const Real* ne = engine_.fnormal(simp_[seed]);
           for (int i = 0; i < d; ++i) nrm[i] = ne[i];
         } else {
+          int sub[detail::kHullMaxDim] = {};
           if (m == d) {
             for (int k = 0; k < d; ++k) sub[k] = gv[k];
           } else {
@@ -488,8 +536,8 @@ class QuickhullWorkspace {
         }
         LD side = 0;
         for (int i = 0; i < d; ++i) side += nrm[i] * static_cast<LD>(c[i]);
-        LD off = seeded && !exact ? soffset_[static_cast<std::size_t>(seed)] : hi;
-        if (!(seeded && !exact) && side > 0.5L * (lo + hi)) {
+        LD off = seed_plane_kept ? soffset_[static_cast<std::size_t>(seed)] : hi;
+        if (!seed_plane_kept && side > 0.5L * (lo + hi)) {
           for (int i = 0; i < d; ++i) nrm[i] = -nrm[i];
           off = -lo;
         }
@@ -586,6 +634,10 @@ class QuickhullWorkspace {
         for (int k = 0; k < d; ++k) {
           const int gb = group_[loc_[nb[k]]];
           if (gb != g && gmark_[gb] != g) {
+            // An exact triangulation of a near-degenerate set has sliver simplices whose
+            // ridges are flat within tol; two facets that meet only in such a ridge meet in a
+            // lower-dimensional face, and are not neighbours.
+            if (exact && d >= 4 && !ridge_spans(simp_[gsimp_[t]], k, d, tol)) continue;
             gmark_[gb] = g;
             fn.push_back(gb);
           }
@@ -593,16 +645,126 @@ class QuickhullWorkspace {
       }
       std::sort(fn.begin(), fn.end());
     }
-    // 8. volume: cones from the interior point, sum of area_f * (b_f - n_f^T c) / d over the
-    //    facets. A single-simplex facet's cone is |det| / d!; a merged facet's area is the
-    //    (d-1)-volume of the hull of its vertices in its plane (immune to folded or overlapping
-    //    simplices in the triangulation of a coplanar patch).
+    // 8. volume: the signed cones of the simplices from the interior point, oriented
+    //    consistently over the closed simplicial surface (oriented_volume); the sum of
+    //    area_f * (b_f - n_f^T c) / d over the facets only if no consistent orientation exists.
+    Real vol = oriented_volume(d, c, seeded && d >= 4, exact);
+    if (!(vol >= 0)) vol = facet_cone_volume(num_groups, d, c, tol, seeded, exact, options);
+    hull_.volume_ = static_cast<Scalar>(vol);
+  }
+
+  /// Index of neighbour g in engine facet f's neighbour list (the slot of f's vertex opposite
+  /// their shared ridge).
+  int ridge_slot(int f, int g) const {
+    const int* nb = engine_.fnbrs(f);
+    int l = 0;
+    while (l < engine_.dim() && nb[l] != g) ++l;
+    GRASPKIT_DEMAND(l < engine_.dim());
+    return l;
+  }
+
+  /// +1 or −1: the parity of the permutation that sorts engine facet f's vertex list (the
+  /// tolerance-based engine stores [p, sorted ridge], the exact constructions sorted lists).
+  int list_parity(int f) const {
+    const int* v = engine_.fverts(f);
+    const int d = engine_.dim();
+    int inversions = 0;
+    for (int i = 0; i < d; ++i)
+      for (int j = i + 1; j < d; ++j) inversions += v[i] > v[j] ? 1 : 0;
+    return inversions % 2 == 0 ? 1 : -1;
+  }
+
+  /// Position of engine facet f's vertex in slot k within its sorted vertex list.
+  int vertex_rank(int f, int k) const {
+    const int* v = engine_.fverts(f);
+    int rank = 0;
+    for (int i = 0; i < engine_.dim(); ++i) rank += v[i] < v[k] ? 1 : 0;
+    return rank;
+  }
+
+  /// Volume enclosed by the simplicial surface (step 8): the sum of the signed cones
+  /// det[v_1 − c, ..., v_d − c] / d! over the simplices (vertices in sorted order), each with
+  /// the sign that orients the closed surface consistently. By the divergence theorem this is
+  /// exact for any closed oriented surface, whatever c, so a fold of a coplanar patch or a
+  /// sliver whose plane was inherited counts with its true sign instead of twice (bug B11).
+  /// Orientations spread from the simplex with the largest |det| (sign chosen to make its
+  /// cone positive) across ridges: simplices f and g that omit the vertices of sorted ranks k
+  /// and l induce opposite orientations on their shared ridge (the same ordered vertex list
+  /// in both) iff s_g = −(−1)^(k+l) s_f. Returns −1 if the orientations conflict or the
+  /// surface is not connected (not seen). `have_dets`: sdet_ already holds each simplex's
+  /// det[v − c] (group_by_seed_planes, d >= 4). An exact hull needs no orientation pass: its
+  /// triangulation is convex, so every cone from c is positive.
+  Real oriented_volume(int d, const Real* c, bool have_dets, bool exact) {
+    const int s = static_cast<int>(simp_.size());
+    sdet_.resize(static_cast<std::size_t>(s));
+    Real fact = 1;
+    for (int k = 2; k <= d; ++k) fact *= k;
+    if (exact) {
+      // an exact hull's triangulation is convex with c strictly inside: every cone is
+      // positive, whatever the vertex order
+      Real vol = 0;
+      for (int a = 0; a < s; ++a)
+        vol += std::abs(have_dets ? sdet_[static_cast<std::size_t>(a)] : simplex_det(a, d, c));
+      return vol / fact;
+    }
+    osign_.assign(static_cast<std::size_t>(s), 0);
+    rank_.resize(static_cast<std::size_t>(s) * d);
+    int start = 0;
+    for (int a = 0; a < s; ++a) {
+      // slot ranks within the sorted vertex list, and the parity of the sorting permutation
+      const int* v = engine_.fverts(simp_[a]);
+      int* r = rank_.data() + static_cast<std::size_t>(a) * d;
+      int inversions = 0;
+      for (int i = 0; i < d; ++i) {
+        int below = 0;
+        for (int j = 0; j < d; ++j) below += v[j] < v[i] ? 1 : 0;
+        for (int j = i + 1; j < d; ++j) inversions += v[i] > v[j] ? 1 : 0;
+        r[i] = below;
+      }
+      // (group_by_seed_planes left det[v − c] over the engine's vertex order in sdet_)
+      const Real det = have_dets ? sdet_[static_cast<std::size_t>(a)] : simplex_det(a, d, c);
+      sdet_[static_cast<std::size_t>(a)] = inversions % 2 == 0 ? det : -det;
+      if (std::abs(sdet_[static_cast<std::size_t>(a)]) >
+          std::abs(sdet_[static_cast<std::size_t>(start)]))
+        start = a;
+    }
+    if (s == 0 || !(std::abs(sdet_[static_cast<std::size_t>(start)]) > 0)) return -1;
+    osign_[static_cast<std::size_t>(start)] = sdet_[static_cast<std::size_t>(start)] > 0 ? 1 : -1;
+    queue_.assign(1, start);
+    for (std::size_t i = 0; i < queue_.size(); ++i) {
+      const int a = queue_[i];
+      const int f = simp_[a];
+      const int* nb = engine_.fnbrs(f);
+      const int sa = osign_[static_cast<std::size_t>(a)];
+      for (int k = 0; k < d; ++k) {
+        const int b = loc_[nb[k]];
+        const int ks = rank_[static_cast<std::size_t>(a) * d + k];
+        const int ls = rank_[static_cast<std::size_t>(b) * d + ridge_slot(nb[k], f)];
+        const signed char sb = static_cast<signed char>((ks + ls) % 2 == 0 ? -sa : sa);
+        if (osign_[static_cast<std::size_t>(b)] == 0) {
+          osign_[static_cast<std::size_t>(b)] = sb;
+          queue_.push_back(b);
+        } else if (osign_[static_cast<std::size_t>(b)] != sb) {
+          return -1;
+        }
+      }
+    }
+    if (static_cast<int>(queue_.size()) != s) return -1;  // not connected
+    Real vol = 0;
+    for (int a = 0; a < s; ++a)
+      vol += osign_[static_cast<std::size_t>(a)] * sdet_[static_cast<std::size_t>(a)];
+    return vol / fact;
+  }
+
+  /// The volume as sessions 1–8 computed it: per facet the smaller of two upper bounds of its
+  /// cone, the sum of its simplices' |det| / d! (overlapping folds count twice) and, for a
+  /// folded group, the cone over the hull of its vertices in its plane (a non-convex group
+  /// counts its concavities). Used only if oriented_volume() finds no consistent orientation.
+  Real facet_cone_volume(int num_groups, int d, const Real* c, Real tol, bool seeded, bool exact,
+                         const QuickhullOptions<Scalar>& options) {
     Real vol = 0;
     Real fact = 1;
     for (int k = 2; k <= d; ++k) fact *= k;
-    // Both the sum of the simplices' cones (|det|, overlapping folds count twice) and the cone
-    // over the hull of the group's vertices (a non-convex group counts its concavities) are
-    // upper bounds of the group's cone: the smaller one is used.
     for (int g = 0; g < num_groups; ++g) {
       Real cones = 0;
       for (int t = group_begin_[g]; t < group_begin_[g + 1]; ++t) {
@@ -618,20 +780,24 @@ class QuickhullWorkspace {
       if (folded) cones = std::min(cones, facet_area(g, d, tol, options) * height(g, d, c) / d);
       vol += cones;
     }
-    hull_.volume_ = static_cast<Scalar>(vol);
+    return vol;
   }
 
   /// Fold test for coplanar neighbours a (ridge opposite its vertex k) and b (opposite l):
   /// the opposite vertices must lie on opposite sides of the shared ridge inside the common
-  /// plane, i.e. (-1)^k sgn D_f != (-1)^l sgn D_g (vertex lists sorted, so the ridge has the
-  /// same order in both). A fold marks both simplices (step 8 then bounds the group's cone).
+  /// plane, i.e. (-1)^k sgn D_f != (-1)^l sgn D_g, with k, l and D taken over the sorted
+  /// vertex lists (so the ridge has the same order in both). A fold marks both simplices
+  /// (step 8's fallback then bounds the group's cone).
   void mark_fold(int a, int k, int b, int l, int d) {
     signed char& cf = orient_[static_cast<std::size_t>(a)];
     signed char& cg = orient_[static_cast<std::size_t>(b)];
-    if (cf == 2) cf = static_cast<signed char>(orientation(simp_[a], d));
-    if (cg == 2) cg = static_cast<signed char>(orientation(simp_[b], d));
+    // orientations and slots of the sorted vertex lists (the tolerance-based engine stores
+    // [p, sorted ridge]; before session 9 these were taken as sorted, and folds were missed)
+    if (cf == 2) cf = static_cast<signed char>(orientation(simp_[a], d) * list_parity(simp_[a]));
+    if (cg == 2) cg = static_cast<signed char>(orientation(simp_[b], d) * list_parity(simp_[b]));
     const int of = cf, og = cg;
-    if (of == 0 || og == 0 || ((k + l) % 2 == 0) == (of == og)) {
+    const int ks = vertex_rank(simp_[a], k), ls = vertex_rank(simp_[b], l);
+    if (of == 0 || og == 0 || ((ks + ls) % 2 == 0) == (of == og)) {
       fold_[static_cast<std::size_t>(a)] = 1;
       fold_[static_cast<std::size_t>(b)] = 1;
     }
@@ -676,14 +842,11 @@ class QuickhullWorkspace {
     };
     // index of simplex a's vertex opposite the ridge it shares with neighbour f
     const auto opposite = [&](int a, int f) {
-      const int* nb = engine_.fnbrs(simp_[a]);
-      int l = 0;
-      while (l < d && nb[l] != f) ++l;
-      GRASPKIT_DEMAND(l < d);
-      return engine_.fverts(simp_[a])[l];
+      return engine_.fverts(simp_[a])[ridge_slot(simp_[a], f)];
     };
     order_.resize(static_cast<std::size_t>(s));
     area_.resize(static_cast<std::size_t>(s));
+    sdet_.resize(static_cast<std::size_t>(s));
     glo_.resize(static_cast<std::size_t>(s));
     ghi_.resize(static_cast<std::size_t>(s));
     for (int a = 0; a < s; ++a) {
@@ -694,7 +857,9 @@ class QuickhullWorkspace {
         detail::triangle_cross(engine_.point(v[0]), engine_.point(v[1]), engine_.point(v[2]), c);
         size = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
       } else {  // d! times the volume of the cone from the interior point (step 8 reuses it)
-        size = simplex_cone(a, d, engine_.interior());
+        const Real det = simplex_det(a, d, engine_.interior());
+        sdet_[static_cast<std::size_t>(a)] = det;
+        size = std::abs(det);
       }
       area_[static_cast<std::size_t>(a)] = size;
       order_[static_cast<std::size_t>(a)] = a;
@@ -782,25 +947,68 @@ class QuickhullWorkspace {
       for (int k = 0; k < d; ++k) {
         const int b = loc_[nb[k]];
         if (b <= a || find(a) != find(b)) continue;
-        const int* bnb = engine_.fnbrs(simp_[b]);
-        int l = 0;
-        while (l < d && bnb[l] != simp_[a]) ++l;
-        GRASPKIT_DEMAND(l < d);
-        mark_fold(a, k, b, l, d);
+        mark_fold(a, k, b, ridge_slot(simp_[b], simp_[a]), d);
       }
     }
   }
 
+  /// True if the ridge of engine facet f opposite its slot k (d − 1 vertices) spans a
+  /// (d − 2)-flat by more than tol: greedy Gram-Schmidt, each step taking the vertex farthest
+  /// from the flat of those taken. Facet vertex lists are sorted, so both facets on a ridge
+  /// compute the same answer.
+  bool ridge_spans(int f, int k, int d, Real tol) const {
+    const int* v = engine_.fverts(f);
+    int idx[detail::kHullMaxDim];
+    int m = 0;
+    for (int i = 0; i < d; ++i)
+      if (i != k) idx[m++] = v[i];
+    Real r[detail::kHullMaxDim * detail::kHullMaxDim];
+    bool used[detail::kHullMaxDim] = {};
+    const Real* x0 = engine_.point(idx[0]);
+    for (int j = 1; j < m; ++j) {
+      const Real* x = engine_.point(idx[j]);
+      for (int i = 0; i < d; ++i) r[(j - 1) * d + i] = x[i] - x0[i];
+    }
+    for (int step = 0; step < m - 1; ++step) {
+      int best = -1;
+      Real best_norm = 0;
+      for (int j = 0; j < m - 1; ++j) {
+        if (used[j]) continue;
+        Real s = 0;
+        for (int i = 0; i < d; ++i) s += r[j * d + i] * r[j * d + i];
+        if (best < 0 || s > best_norm) {
+          best = j;
+          best_norm = s;
+        }
+      }
+      best_norm = std::sqrt(best_norm);
+      if (!(best_norm > tol)) return false;
+      used[best] = true;
+      const Real* q = r + best * d;
+      for (int j = 0; j < m - 1; ++j) {
+        if (used[j]) continue;
+        Real s = 0;
+        for (int i = 0; i < d; ++i) s += q[i] * r[j * d + i];
+        s /= best_norm * best_norm;
+        for (int i = 0; i < d; ++i) r[j * d + i] -= s * q[i];
+      }
+    }
+    return true;
+  }
+
   /// |det[v_1 - c, ..., v_d - c]| over simplex a's vertices: d! times the volume of its cone
   /// from c.
-  Real simplex_cone(int a, int d, const Real* c) const {
+  Real simplex_cone(int a, int d, const Real* c) const { return std::abs(simplex_det(a, d, c)); }
+
+  /// det[v_1 - c, ..., v_d - c] over simplex a's (sorted) vertices.
+  Real simplex_det(int a, int d, const Real* c) const {
     const int* v = engine_.fverts(simp_[a]);
     Real m[detail::kHullMaxDim * detail::kHullMaxDim];
     for (int k = 0; k < d; ++k) {
       const Real* x = engine_.point(v[k]);
       for (int i = 0; i < d; ++i) m[k * d + i] = x[i] - c[i];
     }
-    return std::abs(detail::small_determinant(m, d));
+    return detail::small_determinant(m, d);
   }
 
   /// The plane of seed simplex a for group_by_seed_planes (tolerance-based hull): its engine
@@ -1091,6 +1299,10 @@ class QuickhullWorkspace {
   std::vector<Real> glo_, ghi_;          // group_by_seed_planes: per root, its vertices' distances
   std::vector<Real> snormal_, soffset_;  // group_by_seed_planes: seed planes (d >= 4)
   std::vector<unsigned char> touched_;
+  std::vector<int> scratch_vertices_;  // simplicial_support_shortfall
+  std::vector<Real> sdet_;             // oriented_volume: signed cone of each simplex
+  std::vector<signed char> osign_;     // oriented_volume: orientation of each simplex
+  std::vector<int> rank_;              // oriented_volume: per simplex, its slots' sorted ranks
 };
 
 // Out of the class body on purpose (see QualityEvaluator in quality/ferrari_canny.hpp): an
@@ -1129,27 +1341,28 @@ void QuickhullWorkspace<Scalar, Dim>::run(const QuickhullOptions<Scalar>& option
   if (rank == d) {
     reset_hull(HullStatus::kOk, d, d, tol);
     // 3-D: the exact construction (docs/quickhull.md, "Exact 3-D construction"); the
-    // tolerance-based build below only if it returned false, which exact signs rule out
-    const bool exact = d == 3 && engine_.build_exact3(tol);
-    skipped_ = exact ? 0 : engine_.build(tol);
-    if (skipped_ > 0) {
-      // Fallback (docs/quickhull.md, step 4): with a tolerance far above the double arithmetic
-      // of the engine (float input, or a large user tolerance) an insertion can see a facet as
-      // both visible and coplanar and leave points outside that no repair can add (bug B5).
-      // The simplicial hull is then rebuilt at the double-precision tolerance (the default of
-      // a double hull, initial simplex included), which the engine's arithmetic resolves;
-      // extract() still merges and reports with `tol`. Kept if it leaves fewer points more
-      // than tol outside, else the first build is redone.
-      const Real fine = detail::hull_distance_tolerance(
-          0, Real(64) * std::numeric_limits<Real>::epsilon(), radius, maxabs, d);
-      if (fine < tol && engine_.compute_rank(fine) == d) {
-        engine_.build(fine);
-        const int again = engine_.count_outside(tol);  // skipped at the promised tolerance
-        if (again < skipped_) {
-          skipped_ = again;
-        } else {
-          engine_.compute_rank(tol);
-          skipped_ = engine_.build(tol);
+    // tolerance-based build below only if it returned false, which exact signs rule out.
+    // 4-D and up: the tolerance-based build, and the exact construction in d dimensions
+    // ("Exact construction in d dimensions") where that build left points outside or
+    // collapsed (bug B10), or when the options ask for it.
+    bool exact = false;
+    if (d == 3) {
+      exact = engine_.build_exact3(tol);
+    } else if (d >= 4 && options.exact_construction) {
+      exact = engine_.build_exact(tol);
+    }
+    if (!exact) {
+      skipped_ = tolerance_build(tol, radius, maxabs, d, d >= 4);
+      if (d >= 4) {
+        if (skipped_ == 0) skipped_ = simplicial_support_shortfall(tol);
+        if (skipped_ > 0) {
+          exact = engine_.build_exact(tol);
+          if (exact) {
+            skipped_ = 0;
+          } else {  // (a horizon that did not close: the filter's bound was too tight)
+            engine_.compute_rank(tol);
+            skipped_ = tolerance_build(tol, radius, maxabs, d, false);
+          }
         }
       }
     }

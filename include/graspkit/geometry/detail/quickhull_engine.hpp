@@ -11,6 +11,7 @@
 
 #include "graspkit/core/error.hpp"
 #include "graspkit/geometry/detail/exact_orient.hpp"
+#include "graspkit/geometry/detail/exact_orient_nd.hpp"
 #include "graspkit/geometry/detail/hull_linalg.hpp"
 
 // The Quickhull engine (Barber, Dobkin & Huhdanpaa 1996) over simplicial facets, with the
@@ -44,8 +45,16 @@ class QuickhullEngine {
   /// The packed d x n point coordinates (column-major), as taken by accurate_null_vector().
   const Real* points_data() const { return pts_.data(); }
   Real tolerance() const { return tol_; }
-  /// True if the last build was the exact 3-D construction (build_exact3) and it succeeded.
+  /// True if the last build was an exact construction (build_exact3, build_exact) and it
+  /// succeeded.
   bool exact() const { return exact_; }
+  /// With `on`, build() gives up (exhausted()) instead of making a merged insertion
+  /// (add_point_merged). The workspace sets it in 4-D and up, where the exact construction
+  /// can take over: no grasp wrench set measured needed a merged insertion, while noisy
+  /// near-coplanar sets that need them can cost the tolerance-based build seconds (bug B10).
+  void set_stop_before_merging(bool on) { stop_before_merging_ = on; }
+  /// True if the last build() stopped at a merged insertion (set_stop_before_merging()).
+  bool exhausted() const { return exhausted_; }
   const Real* interior() const { return interior_; }
 
   /// Copies the d x n points (any Eigen expression) into the engine as doubles.
@@ -81,6 +90,7 @@ class QuickhullEngine {
   /// Returns the number of points that could not be inserted (0 normally).
   int build(Real tol) {
     exact_ = false;
+    exhausted_ = false;
     tol_ = tol;
     set_rotate_tol();
     const int d = dim();
@@ -94,15 +104,7 @@ class QuickhullEngine {
     // Initial simplex: facet k omits pivot k; its neighbour across pivot j is facet j.
     for (int k = 0; k <= d; ++k) {
       const int f = alloc_facet();
-      int* v = mverts(f);
-      int* nb = mnbrs(f);
-      int c = 0;
-      for (int j = 0; j <= d; ++j) {
-        if (j == k) continue;
-        v[c] = pivots_[j];
-        nb[c] = j;  // facet ids 0..d are allocated in order
-        ++c;
-      }
+      initial_facet(f, k);
       compute_plane(f);
     }
     // Initial outside sets.
@@ -129,7 +131,13 @@ class QuickhullEngine {
         pending_.pop_back();
         if (!falive_[f0] || fhead_[f0] < 0) continue;
         const int p = ffar_[f0];
-        if (!try_insert(p, f0)) {
+        const bool inserted = try_insert(p, f0);
+        if (exhausted_) {
+          pending_.clear();
+          skipped_ = std::max(1, count_outside(tol_));
+          return skipped_;
+        }
+        if (!inserted) {
           // Defer p: the hull around it changes as other points are added.
           remove_outside(f0, p);
           deferred_.push_back(p);
@@ -186,15 +194,8 @@ class QuickhullEngine {
     // omitted pivot lies on the inner side.
     for (int k = 0; k <= 3; ++k) {
       const int f = alloc_exact3();
-      int* v = mverts(f);
-      int* nb = mnbrs(f);
-      int c = 0;
-      for (int j = 0; j <= 3; ++j) {
-        if (j == k) continue;
-        v[c] = pivots_[j];
-        nb[c] = j;
-        ++c;
-      }
+      initial_facet(f, k);
+      const int* v = fverts(f);
       const int s = orient3d(point(v[0]), point(v[1]), point(v[2]), point(pivots_[k]));
       if (s == 0) return false;
       fsign_[f] = static_cast<signed char>(-s);
@@ -218,19 +219,40 @@ class QuickhullEngine {
       if (!insert_exact3(ffar_[f0], f0)) return false;
     }
     exact_ = true;
-    // extract() expects sorted vertex lists (its fold test compares ridge orders).
+    sort_exact_facets();
+    return true;
+  }
+
+  /// Facet f (allocated k-th, ids 0..d in order) of the initial simplex over the pivots: it
+  /// omits pivot k, and its neighbour across pivot j is facet j.
+  void initial_facet(int f, int k) {
+    const int d = dim();
+    int* v = mverts(f);
+    int* nb = mnbrs(f);
+    int c = 0;
+    for (int j = 0; j <= d; ++j) {
+      if (j == k) continue;
+      v[c] = pivots_[j];
+      nb[c] = j;
+      ++c;
+    }
+  }
+
+  /// Sorts every alive facet's vertex list (neighbours along, the orientation sign flipped per
+  /// transposition): extract() expects sorted lists.
+  void sort_exact_facets() {
+    const int d = dim();
     for (int f = 0; f < facet_capacity(); ++f) {
       if (!falive_[f]) continue;
       int* v = mverts(f);
       int* nb = mnbrs(f);
-      for (int i = 1; i < 3; ++i)
+      for (int i = 1; i < d; ++i)
         for (int j = i; j > 0 && v[j - 1] > v[j]; --j) {
           std::swap(v[j - 1], v[j]);
           std::swap(nb[j - 1], nb[j]);
           fsign_[f] = static_cast<signed char>(-fsign_[f]);  // a transposition flips it
         }
     }
-    return true;
   }
 
   /// Exact test: x strictly on the outer side of triangle f.
@@ -249,7 +271,9 @@ class QuickhullEngine {
     if (fsign_.size() < falive_.size()) {
       fsign_.resize(falive_.size(), 0);
       fbound_.resize(falive_.size(), 0);
+      fcof_.resize(falive_.size(), kNoCofactors);
     }
+    fcof_[static_cast<std::size_t>(f)] = kNoCofactors;
     return f;
   }
 
@@ -355,14 +379,28 @@ class QuickhullEngine {
       xend_[fverts(nf)[2]] = -1;
     }
     if (!simple || horizon_.empty()) return false;
+    commit_exact(p, false);
+    return true;
+  }
+
+  /// The common end of insert_exact3() and insert_exact_nd() (`nd`), once the new facets are
+  /// linked: kept horizon facets point to the new facets, which get their planes and bounds,
+  /// and the deleted facets' outside points go to the first new facet they are exactly above
+  /// (or are dropped: exactly inside).
+  void commit_exact(int p, bool nd) {
+    const int d = dim();
     for (std::size_t i = 0; i < horizon_.size(); ++i) {
       int* nb = mnbrs(horizon_[i].kept);
-      for (int k = 0; k < 3; ++k)
+      for (int k = 0; k < d; ++k)
         if (nb[k] == horizon_[i].facet) {
           nb[k] = newf_[i];
           break;
         }
-      exact_plane(newf_[i]);
+      if (nd) {
+        exact_plane_nd(newf_[i]);
+      } else {
+        exact_plane(newf_[i]);
+      }
     }
     for (const int f : visible_) {
       falive_[f] = 0;
@@ -371,7 +409,7 @@ class QuickhullEngine {
         if (q != p) {
           const Real* xq = point(q);
           for (const int nf : newf_)
-            if (above3(nf, xq)) {
+            if (nd ? above_nd(nf, xq) : above3(nf, xq)) {
               push_outside(nf, q, distance(nf, xq));
               break;
             }
@@ -383,6 +421,245 @@ class QuickhullEngine {
     }
     for (const int nf : newf_)
       if (fhead_[nf] >= 0) pending_.push_back(nf);
+  }
+
+  /// The exact construction in 4-D and up (docs/quickhull.md, "Exact construction in d
+  /// dimensions"): Quickhull over simplices whose visibility tests are exact orientation signs,
+  /// as build_exact3() in 3-D. A facet (v_0, ..., v_{d-1}) stored with sign s has its outer side
+  /// where s · orient(v_0, ..., v_{d-1}, x) > 0, orient being the sign of the (d+1) x (d+1)
+  /// determinant with rows (x, 1) (ExactOrientation). The visible set of an insertion is
+  /// exactly the set of facets the point lies strictly above, so it is connected, its boundary
+  /// is a closed (d-2)-manifold and every new facet is a proper simplex: the simplicial hull is
+  /// exact however degenerate the input, and extract() merges its coplanar facets at tol.
+  /// Double plane distances decide wherever they exceed a per-facet error bound
+  /// (exact_plane_nd()). False (nothing usable built) if the initial simplex is flat in exact
+  /// arithmetic, the interior point is not strictly inside it, or a horizon does not close,
+  /// which exact signs rule out.
+  bool build_exact(Real tol) {
+    const int d = dim();
+    exact_ = false;
+    tol_ = tol;
+    set_rotate_tol();
+    clear_facets();
+    fsign_.clear();
+    fcof_.clear();
+    cofpool_.clear();
+    pnext_.assign(static_cast<std::size_t>(n_), -1);
+    vstamp_.assign(static_cast<std::size_t>(n_), 0);
+    stamp_ = 0;
+    skipped_ = 0;
+    requeued_ = 0;
+    dirty_ = false;
+    deferred_.clear();
+    simplex_centroid(pts_.data(), d, pivots_, interior_);
+    extent(&ext_maxabs_, &ext_radius_);
+    // Initial simplex: facet k omits pivot k, its neighbour across pivot j is facet j; the
+    // omitted pivot lies on the inner side, and so must the interior point.
+    for (int k = 0; k <= d; ++k) {
+      const int f = alloc_exact3();
+      initial_facet(f, k);
+      const int s = orient_facet(f, point(pivots_[k]));
+      if (s == 0 || orient_facet(f, interior_) != s) return false;
+      fsign_[f] = static_cast<signed char>(-s);
+      exact_plane_nd(f);
+    }
+    for (int q = 0; q < n_; ++q) {
+      bool is_pivot = false;
+      for (int k = 0; k <= d; ++k) is_pivot |= pivots_[k] == q;
+      if (is_pivot) continue;
+      const Real* x = point(q);
+      for (int f = 0; f <= d; ++f)
+        if (above_nd(f, x)) {
+          push_outside(f, q, distance(f, x));
+          break;
+        }
+    }
+    for (int f = 0; f <= d; ++f)
+      if (fhead_[f] >= 0) pending_.push_back(f);
+    while (!pending_.empty()) {
+      const int f0 = pending_.back();
+      pending_.pop_back();
+      if (!falive_[f0] || fhead_[f0] < 0) continue;
+      if (!insert_exact_nd(ffar_[f0], f0)) {
+        pending_.clear();
+        return false;
+      }
+    }
+    exact_ = true;
+    sort_exact_facets();
+    return true;
+  }
+
+  /// Exact sign of orient(v_0, ..., v_{d-1}, x) over facet f's vertices (without its fsign_):
+  /// ExactOrientation::filtered_sign() (a double determinant with a permanent bound) when it
+  /// decides, else exactly. The cofactors of x's row depend on the facet only; they are
+  /// computed at the facet's first exact test and kept (cofpool_), so each further test costs
+  /// d + 1 expansion scalings instead of the (d + 1) 2^d of a whole determinant.
+  int orient_facet(int f, const Real* x) const {
+    const int d = dim();
+    const Real* rows[kHullMaxDim + 1] = {};
+    const int* v = fverts(f);
+    for (int k = 0; k < d; ++k) rows[k] = point(v[k]);
+    rows[d] = x;
+    const int s = ExactOrientation::filtered_sign(d, rows);
+    if (s != 0) return s;
+    std::size_t& at = fcof_[static_cast<std::size_t>(f)];
+    if (at == kNoCofactors) at = orient_.cofactors(d, rows, &cofpool_);
+    return orient_.cofactor_sign(d, cofpool_.data() + at, x);
+  }
+
+  /// Exact test: x strictly on the outer side of facet f (d >= 4). The double plane distance
+  /// decides when it is farther from 0 than the facet's bound (exact_plane_nd()), the exact
+  /// orientation otherwise.
+  bool above_nd(int f, const Real* x) const {
+    const Real dist = distance(f, x);
+    if (dist > fbound_[f]) return true;
+    if (dist < -fbound_[f]) return false;
+    return orient_facet(f, x) * fsign_[f] > 0;
+  }
+
+  /// compute_plane() plus a bound on the error of distance(f, x) against the signed distance
+  /// to the exact hyperplane through the facet's vertices, for x within the points' diameter
+  /// D = 2R (docs/quickhull.md, "Exact construction in d dimensions"). The computed plane's
+  /// residuals r_i = nᵀv_i − b at the vertices measure its tilt: the normal's error within the
+  /// facet's span is at most |Δr| / σ_min(E), E the edge matrix [v_i − v_0], and over D that
+  /// moves the distance by D times as much. With ρ = 2 d eps max|x| (the rounding of one
+  /// distance) and σ a lower bound of σ_min(E) (1 / ||R⁻¹||_F of E's QR), the bound is
+  /// 8 (2 √d D (max |r_i| + ρ) / σ + max |r_i| + 2ρ); infinite when E is singular within
+  /// its own rounding. The double normal is oriented by the exact sign of the interior point
+  /// (strictly inside), or where that is within the bound, of a point R along the normal.
+  void exact_plane_nd(int f) {
+    const int d = dim();
+    compute_plane(f);
+    const int* v = fverts(f);
+    Real* n = mnormal(f);
+    const Real eps = std::numeric_limits<Real>::epsilon();
+    const Real rho = 2 * d * eps * ext_maxabs_;
+    Real rmax = 0;
+    for (int k = 0; k < d; ++k) rmax = std::max(rmax, std::abs(distance(f, point(v[k]))));
+    // edge matrix, one column per edge, and the R of its modified Gram-Schmidt QR
+    Real q[kHullMaxDim * kHullMaxDim];
+    Real r[kHullMaxDim * kHullMaxDim] = {};
+    const int m = d - 1;
+    const Real* x0 = point(v[0]);
+    Real emax = 0;
+    for (int j = 0; j < m; ++j) {
+      const Real* xj = point(v[j + 1]);
+      for (int i = 0; i < d; ++i) {
+        q[j * d + i] = xj[i] - x0[i];
+        emax = std::max(emax, std::abs(q[j * d + i]));
+      }
+    }
+    bool singular = false;
+    for (int j = 0; j < m && !singular; ++j) {
+      Real* qj = q + j * d;
+      for (int i = 0; i < j; ++i) {
+        const Real* qi = q + i * d;
+        Real s = 0;
+        for (int c = 0; c < d; ++c) s += qi[c] * qj[c];
+        r[i * m + j] = s;
+        for (int c = 0; c < d; ++c) qj[c] -= s * qi[c];
+      }
+      Real s = 0;
+      for (int c = 0; c < d; ++c) s += qj[c] * qj[c];
+      s = std::sqrt(s);
+      r[j * m + j] = s;
+      singular = !(s > 64 * d * eps * emax);
+      if (!singular)
+        for (int c = 0; c < d; ++c) qj[c] /= s;
+    }
+    Real bound = std::numeric_limits<Real>::infinity();
+    if (!singular) {
+      // ||R⁻¹||_F by back substitution, one column of R⁻¹ at a time
+      Real frob = 0;
+      Real col[kHullMaxDim];
+      for (int j = 0; j < m; ++j) {
+        for (int i = j; i >= 0; --i) {
+          Real s = i == j ? Real(1) : Real(0);
+          for (int c = i + 1; c <= j; ++c) s -= r[i * m + c] * col[c];
+          col[i] = s / r[i * m + i];
+          frob += col[i] * col[i];
+        }
+      }
+      const Real sigma = 1 / std::sqrt(frob);
+      const Real diameter = 2 * ext_radius_;
+      bound = 8 * (2 * std::sqrt(Real(d)) * diameter * (rmax + rho) / sigma + rmax + 2 * rho);
+    }
+    fbound_[f] = bound;
+    // orientation of the double normal: the interior point must be below
+    Real side = distance(f, interior_);
+    int expect = -1;  // the exact side of the test point
+    if (!(std::abs(side) > bound)) {
+      Real y[kHullMaxDim];
+      for (int i = 0; i < d; ++i) y[i] = x0[i] + ext_radius_ * n[i];
+      side = distance(f, y);
+      expect = orient_facet(f, y) * fsign_[f];
+      if (expect == 0) {  // the double normal lies in the facet's span: useless
+        fbound_[f] = std::numeric_limits<Real>::infinity();
+        return;
+      }
+    }
+    if ((side > 0) != (expect > 0)) {
+      for (int i = 0; i < d; ++i) n[i] = -n[i];
+      fb_[f] = -fb_[f];
+    }
+  }
+
+  /// Inserts p, exactly above facet f0 (d >= 4): deletes the facets p is exactly above (a
+  /// connected set) and cones p over the horizon ridges. The new facet on the horizon ridge
+  /// opposite slot k of a deleted facet D is D's vertex list with slot k replaced by p; it has
+  /// D's sign (D's vertex off the ridge lies below it: the orientation of the new facet
+  /// against it is that of D against p with two rows swapped). It is stored as p followed by
+  /// the ridge vertices in increasing order, the sign flipped once per transposition, which is
+  /// the layout match_new_facets() links. The deleted facets' outside points go to the first
+  /// new facet they lie exactly above.
+  bool insert_exact_nd(int p, int f0) {
+    const int d = dim();
+    const Real* x = point(p);
+    begin_attempt(f0);
+    for (std::size_t i = 0; i < visible_.size(); ++i) {
+      const int f = visible_[i];
+      const int* nb = fnbrs(f);
+      for (int k = 0; k < d; ++k) {
+        const int g = nb[k];
+        if (fstamp_[g] != stamp_) {
+          fstamp_[g] = stamp_;
+          fdel_[g] = above_nd(g, x) ? 1 : 0;
+          if (fdel_[g]) visible_.push_back(g);
+        }
+        if (!fdel_[g]) horizon_.push_back(Horizon{f, k, g, 0, 0});
+      }
+    }
+    if (horizon_.empty()) return false;
+    newf_.clear();
+    for (const Horizon& h : horizon_) {
+      const int nf = alloc_exact3();
+      const int* fv = fverts(h.facet);
+      int* v = mverts(nf);
+      int sign = fsign_[h.facet];
+      // p moves from slot k to slot 0: k adjacent transpositions
+      if (h.slot % 2 != 0) sign = -sign;
+      v[0] = p;
+      int c = 1;
+      for (int k = 0; k < d; ++k)
+        if (k != h.slot) v[c++] = fv[k];
+      for (int i = 2; i < d; ++i)
+        for (int j = i; j > 1 && v[j - 1] > v[j]; --j) {
+          std::swap(v[j - 1], v[j]);
+          sign = -sign;
+        }
+      int* nb = mnbrs(nf);
+      nb[0] = h.kept;
+      for (int k = 1; k < d; ++k) nb[k] = -1;
+      fsign_[nf] = static_cast<signed char>(sign);
+      newf_.push_back(nf);
+    }
+    if (!match_new_facets()) {
+      for (const int nf : newf_) release_facet(nf);
+      newf_.clear();
+      return false;
+    }
+    commit_exact(p, true);
     return true;
   }
 
@@ -446,6 +723,9 @@ class QuickhullEngine {
       }
     return stamp_;
   }
+
+  /// The stamp of point v's last visit (stamp_vertices() marks the vertices of alive facets).
+  int vertex_stamp(int v) const { return vstamp_[static_cast<std::size_t>(v)]; }
 
   /// Number of points more than t above some alive facet (O(n F)).
   int count_outside(Real t) const {
@@ -517,8 +797,13 @@ class QuickhullEngine {
         add_point(p, f0, Real(0), Spread::kFlood, true) ||
         add_point(p, f0, -8 * t, Spread::kFlood, true) ||
         add_point(p, f0, -64 * t, Spread::kFlood, true) ||
-        add_point(p, f0, t, Spread::kFlood, true) || add_point_merged(p, f0))
+        add_point(p, f0, t, Spread::kFlood, true))
       return true;
+    if (stop_before_merging_) {  // the caller has the exact construction to fall back on
+      exhausted_ = true;
+      return false;
+    }
+    if (add_point_merged(p, f0)) return true;
     return add_point(p, f0, -t, Spread::kFlood, false) ||
            add_point(p, f0, -8 * t, Spread::kFlood, false) ||
            add_point(p, f0, -64 * t, Spread::kFlood, false) ||
@@ -1169,6 +1454,8 @@ class QuickhullEngine {
   int skipped_ = 0;
   bool dirty_ = false;
   bool exact_ = false;
+  bool stop_before_merging_ = false;  // set_stop_before_merging()
+  bool exhausted_ = false;
   static constexpr int kMaxMergeSteps = 64;
   std::vector<int> grow_, comp_;  // add_point_merged: facets to delete next, component BFS
   std::vector<int> mark_;         // per facet scratch of add_point_merged (0 outside it)
@@ -1194,7 +1481,11 @@ class QuickhullEngine {
   // build_exact3
   std::vector<Real> fbound_;  // per facet: error bound of its double plane distance
   Real ext_maxabs_ = 0, ext_radius_ = 0;
-  std::vector<signed char> fsign_;  // per facet: outer side = sign · orient3d(v0, v1, v2, x) > 0
+  std::vector<signed char> fsign_;   // per facet: outer side = sign · orient3d(v0, v1, v2, x) > 0
+  mutable ExactOrientation orient_;  // build_exact: exact d-D orientation scratch
+  static constexpr std::size_t kNoCofactors = static_cast<std::size_t>(-1);
+  mutable std::vector<std::size_t> fcof_;  // per facet: its cofactors in cofpool_, or none
+  mutable std::vector<double> cofpool_;    // build_exact: cofactor expansions of facets
   std::vector<int> xstart_,
       xend_;  // per point: new triangle whose horizon edge starts / ends there
   int requeued_ = 0;
