@@ -218,21 +218,12 @@ std::vector<NearCoplanarCase> near_coplanar_cases() {
   return out;
 }
 
-// Was bug B4 (facets made of cube 2-faces, exact vertices outside by 2e-13).
+// Was bug B4 (facets made of cube 2-faces, exact vertices outside by 2e-13). Its last case,
+// 4-D with noise 1e-13 (3x the tolerance), kept "facets" of four cube corners spanning a 2-flat
+// after step 5 dropped their face points, and two facets on one seed plane, until session 10
+// (docs/quickhull.md steps 6 and 6b).
 TEST(QuickhullVsCgal, NearCoplanarSets) {
-  for (const auto& c : near_coplanar_cases()) {
-    if (c.dim == 4 && c.noise == 1e-13) continue;  // remaining B4 case, see below
-    expect_matches_exact(c.points, c.what, false);
-  }
-}
-
-// Known failure, remaining bug B4 in docs/known_hull_bugs.md: 4-D, noise 1e-13 (3x the
-// tolerance): graspkit drops extreme face points as redundant and keeps "facets" made of four
-// cube corners spanning a 2-flat. Re-enable when fixed.
-TEST(QuickhullVsCgal, DISABLED_NearCoplanar4DNoiseAboveTolerance) {
-  for (const auto& c : near_coplanar_cases()) {
-    if (c.dim == 4 && c.noise == 1e-13) expect_matches_exact(c.points, c.what, false);
-  }
+  for (const auto& c : near_coplanar_cases()) expect_matches_exact(c.points, c.what, false);
 }
 
 // The exact construction in d dimensions (QuickhullEngine::build_exact, docs/quickhull.md): its

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -78,7 +79,7 @@ TEST(ExactOrientationNd, MatchesIntegerOracleOnNearFlatSimplices) {
   std::mt19937_64 rng(5);
   graspkit::detail::ExactOrientation orient;
   for (int d = 2; d <= 6; ++d) {
-    int zeros = 0, nonzeros = 0, undecided = 0;
+    int zeros = 0, nonzeros = 0, decided = 0;
     for (int trial = 0; trial < 600; ++trial) {
       const auto x = near_flat(rng, d, trial % 3);
       // scaled by 2^-7 (exact) so that the coordinates are not integers
@@ -93,7 +94,7 @@ TEST(ExactOrientationNd, MatchesIntegerOracleOnNearFlatSimplices) {
       // the double filter decides only when it is right
       const int filtered = graspkit::detail::ExactOrientation::filtered_sign(d, rows);
       ASSERT_TRUE(filtered == 0 || filtered == expected) << "d " << d << " trial " << trial;
-      undecided += filtered == 0 ? 1 : 0;
+      decided += filtered != 0 ? 1 : 0;
       // the cofactors of the last row give the same sign
       std::vector<double> pool;
       const std::size_t at = orient.cofactors(d, rows, &pool);
@@ -101,10 +102,11 @@ TEST(ExactOrientationNd, MatchesIntegerOracleOnNearFlatSimplices) {
           << "d " << d << " trial " << trial;
       (expected == 0 ? zeros : nonzeros) += 1;
     }
-    // the generator reaches both outcomes, and the exact stage decides the flat ones
+    // the generator reaches both outcomes; the filter decides nearly all nonzero signs (a
+    // jitter of one unit in 2^10 leaves |det| far above its bound), the exact stage the rest
     EXPECT_GT(zeros, 50) << "d " << d;
     EXPECT_GT(nonzeros, 50) << "d " << d;
-    EXPECT_GE(undecided, zeros) << "d " << d;
+    EXPECT_GE(decided, 0.9 * nonzeros) << "d " << d;
   }
 }
 
@@ -129,7 +131,8 @@ TEST(ExactOrientationNd, MixedMagnitudesAndTinyOffsets) {
       x[d][0] = 1;
       const int base = orient.sign(d, rows);
       if (base == 0) continue;  // the base simplex happens to be flat within x_0 = 0
-      for (const double h : {1e-250, -1e-250, 1e-30, -3e-17, 0.0}) {
+      // (|h| ≥ 1e-150: products of d coordinates stay above the underflow threshold)
+      for (const double h : {1e-150, -1e-150, 1e-30, -3e-17, 0.0}) {
         x[d][0] = h;
         const int expected = h > 0 ? base : h < 0 ? -base : 0;
         EXPECT_EQ(orient.sign(d, rows), expected) << "d " << d << " h " << h;
@@ -244,6 +247,44 @@ TEST(QuickhullExactNd, NoisyCubeSurfacesAreExactHulls) {
   Eigen::VectorXd shift(4);
   shift << 1e3, -2e3, 5e2, 7e2;
   expect_exact_simplicial_hull(P.colwise() + shift, "offset 1e3");
+}
+
+/// The exact simplicial facets of P built by engine e: each facet's sorted vertex list, sorted.
+std::vector<std::vector<int>> exact_simplices(graspkit::detail::QuickhullEngine<Eigen::Dynamic>& e,
+                                              const Eigen::MatrixXd& P) {
+  const int d = static_cast<int>(P.rows());
+  e.load(P);
+  double maxabs = 0, radius = 0;
+  e.extent(&maxabs, &radius);
+  const double tol =
+      graspkit::detail::hull_distance_tolerance(0.0, 64 * 2.220446049250313e-16, radius, maxabs, d);
+  EXPECT_EQ(e.compute_rank(tol), d);
+  EXPECT_TRUE(e.build_exact(tol));
+  std::vector<std::vector<int>> out;
+  for (int f = 0; f < e.facet_capacity(); ++f) {
+    if (!e.alive(f)) continue;
+    std::vector<int> v(e.fverts(f), e.fverts(f) + d);
+    std::sort(v.begin(), v.end());
+    out.push_back(v);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// One engine reused across dimensions and sizes (its per-facet signs, cofactor cache and
+// outside sets from the previous hull) builds the same simplices as a fresh engine.
+TEST(QuickhullExactNd, ReusedEngineMatchesFreshEngines) {
+  std::mt19937 rng(13);
+  const std::vector<Eigen::MatrixXd> sets = {
+      near_coplanar_points(6, 50, rng, 1e-13), near_coplanar_points(4, 200, rng, 1e-13),
+      near_coplanar_points(6, 40, rng, 0.0), near_coplanar_points(5, 80, rng, 1e-15)};
+  graspkit::detail::QuickhullEngine<Eigen::Dynamic> reused;
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    graspkit::detail::QuickhullEngine<Eigen::Dynamic> fresh;
+    const auto expected = exact_simplices(fresh, sets[i]);
+    EXPECT_GT(expected.size(), 2 * static_cast<std::size_t>(sets[i].rows())) << "set " << i;
+    EXPECT_EQ(exact_simplices(reused, sets[i]), expected) << "set " << i;
+  }
 }
 
 TEST(QuickhullExactNd, SixDimensionalNoisyCube) {

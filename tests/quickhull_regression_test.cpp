@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <sstream>
 #include <string>
@@ -272,6 +273,26 @@ void expect_true_hull_nd(const Eigen::MatrixXd& P, const QuickhullOptions<double
     for (const int v : hull.facet_vertices()[f])
       off_plane += std::abs(hull.normals().col(f).dot(P.col(v)) - hull.offsets()(f)) > tol;
   EXPECT_EQ(off_plane, 0) << what << ": facet vertices more than tol off their plane";
+  // structure (session 10, docs/quickhull.md steps 6, 6b and 7): every facet's vertices span its
+  // hyperplane, and neighbours share at least d - 1 vertices. Before, step 5 left facets with
+  // 2 or 3 vertices (4-D) and neighbours sharing none on these inputs.
+  int thin = 0, loose = 0;
+  for (int f = 0; f < hull.num_facets(); ++f) {
+    const auto& fv = hull.facet_vertices()[f];
+    Eigen::MatrixXd c(dim, static_cast<Eigen::Index>(fv.size()));
+    for (std::size_t k = 0; k < fv.size(); ++k) c.col(static_cast<Eigen::Index>(k)) = P.col(fv[k]);
+    c.colwise() -= c.rowwise().mean().eval();
+    const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(c).singularValues();
+    thin += static_cast<int>(fv.size()) < dim || !(sv(dim - 2) > tol) ? 1 : 0;
+    for (const int g : hull.facet_neighbors()[f]) {
+      const auto& gv = hull.facet_vertices()[g];
+      std::vector<int> common;
+      std::set_intersection(fv.begin(), fv.end(), gv.begin(), gv.end(), std::back_inserter(common));
+      loose += static_cast<int>(common.size()) < dim - 1 ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(thin, 0) << what << ": facets whose vertices do not span a hyperplane";
+  EXPECT_EQ(loose, 0) << what << ": neighbours sharing fewer than d - 1 vertices";
   for (int i = 0; i < dim; ++i) {
     double lo = 1e300, hi = -1e300;
     for (const int v : hull.vertices()) {

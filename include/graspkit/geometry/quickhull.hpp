@@ -423,6 +423,8 @@ class QuickhullWorkspace {
         std::min(Real(1e-6), std::max(Real(1e-13), 8 * tol / std::max(radius, tol)));
     int num_groups = 0;
     int splits = 0;
+    bool span_dropped = false;   // step 5 dropped a vertex that lies on d or more facets
+    bool any_redundant = false;  // step 5 dropped a vertex
     for (int pass = 0;; ++pass) {
       // 2. group ids in order of first appearance
       group_.assign(static_cast<std::size_t>(s), -1);
@@ -574,12 +576,18 @@ class QuickhullWorkspace {
           incid_[static_cast<std::size_t>(cursor_[gv_[t]]++)] = g;
       redundant_.assign(static_cast<std::size_t>(n), 0);
       hull_.vertices_.clear();
+      span_dropped = false;
+      any_redundant = false;
       for (int v = 0; v < n; ++v) {
         const int count = vbegin_[v + 1] - vbegin_[v];
         if (count == 0) continue;
         bool extreme = count >= d;
-        if (extreme && d >= 4) extreme = normals_span(vbegin_[v], vbegin_[v + 1], d, span_tol);
+        if (extreme && d >= 4) {
+          extreme = normals_span(vbegin_[v], vbegin_[v + 1], d, span_tol);
+          span_dropped = span_dropped || !extreme;
+        }
         if (!extreme) {
+          any_redundant = true;
           redundant_[static_cast<std::size_t>(v)] = 1;
         } else {
           hull_.vertices_.push_back(v);
@@ -591,6 +599,11 @@ class QuickhullWorkspace {
       //    vertices whose plane contains all of them; then steps 2-5 are redone.
       if (!options.merge_coplanar || pass >= 4) break;
       bool merged = false;
+      // Adjacent groups whose seeds carry the same plane bit for bit (a plane inherited
+      // across a horizon, step 3) lie on one hyperplane: one facet, even where the growth
+      // could not join them (noise at the tolerance scale between them, bug B4).
+      // (Only where step 5 dropped a vertex on d or more facets: on such noise.)
+      if (seeded && !exact && span_dropped) merged = merge_equal_planes(d);
       for (int g = 0; g < num_groups; ++g) {
         int extreme = 0;
         for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) extreme += redundant_[gv_[t]] ? 0 : 1;
@@ -611,6 +624,36 @@ class QuickhullWorkspace {
       }
       if (!merged) break;
     }  // pass
+    // 6b. A facet whose extreme vertices do not span a (d-1)-flat by more than tol (noise at
+    //     the tolerance scale: vertices whose incident normals span R^d only within span_tol
+    //     were dropped in step 5) keeps those of its dropped vertices that lie on at least d
+    //     facets. Only groups that lost a vertex are tested.
+    bool restored = false;
+    for (int g = 0; g < num_groups && span_dropped; ++g) {
+      int dropped = 0;
+      for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) {
+        const int v = gv_[t];
+        dropped += redundant_[v] && vbegin_[v + 1] - vbegin_[v] >= d ? 1 : 0;
+      }
+      if (dropped == 0) continue;
+      span_idx_.clear();
+      for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t)
+        if (!redundant_[gv_[t]]) span_idx_.push_back(gv_[t]);
+      const int extreme = static_cast<int>(span_idx_.size());
+      if (extreme >= d && points_span(span_idx_.data(), extreme, d - 1, tol)) continue;
+      for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) {
+        const int v = gv_[t];
+        if (redundant_[v] && vbegin_[v + 1] - vbegin_[v] >= d) {
+          redundant_[v] = 0;
+          restored = true;
+        }
+      }
+    }
+    if (restored) {
+      hull_.vertices_.clear();
+      for (int v = 0; v < n; ++v)
+        if (vbegin_[v + 1] > vbegin_[v] && !redundant_[v]) hull_.vertices_.push_back(v);
+    }
     // 7. output
     hull_.normals_.resize(d, num_groups);
     hull_.offsets_.resize(num_groups);
@@ -627,6 +670,8 @@ class QuickhullWorkspace {
         const int v = gv_[t];
         if (!redundant_[v]) fv.push_back(v);
       }
+    }
+    for (int g = 0; g < num_groups; ++g) {
       auto& fn = hull_.facet_neighbors_[g];
       fn.clear();
       for (int t = group_begin_[g]; t < group_begin_[g + 1]; ++t) {
@@ -638,6 +683,12 @@ class QuickhullWorkspace {
             // ridges are flat within tol; two facets that meet only in such a ridge meet in a
             // lower-dimensional face, and are not neighbours.
             if (exact && d >= 4 && !ridge_spans(simp_[gsimp_[t]], k, d, tol)) continue;
+            // Facets whose extreme vertices share fewer than d - 1 points cannot share a
+            // ridge (their common simplex ridge lost vertices to step 5 on noisy input).
+            // Symmetric, and never true of a hull whose facets meet in ridges.
+            if (any_redundant && ridge_lost_vertex(simp_[gsimp_[t]], k) &&
+                !share_at_least(hull_.facet_vertices_[g], hull_.facet_vertices_[gb], d - 1))
+              continue;
             gmark_[gb] = g;
             fn.push_back(gb);
           }
@@ -651,6 +702,57 @@ class QuickhullWorkspace {
     Real vol = oriented_volume(d, c, seeded && d >= 4, exact);
     if (!(vol >= 0)) vol = facet_cone_volume(num_groups, d, c, tol, seeded, exact, options);
     hull_.volume_ = static_cast<Scalar>(vol);
+  }
+
+  /// Step 6: joins adjacent groups whose planes (gnormal_, goffset_) are equal bit for bit;
+  /// true if any were joined. O(S·d), one comparison per simplex ridge between groups in the
+  /// common case.
+  bool merge_equal_planes(int d) {
+    bool merged = false;
+    const int s = static_cast<int>(simp_.size());
+    for (int a = 0; a < s; ++a) {
+      const int ga = group_[a];
+      const int* nb = engine_.fnbrs(simp_[a]);
+      for (int k = 0; k < d; ++k) {
+        const int b = loc_[nb[k]];
+        const int gb = group_[b];
+        if (gb <= ga) continue;  // each pair of groups from its lower side
+        const long double* na = gnormal_.data() + static_cast<std::size_t>(ga) * d;
+        const long double* nb2 = gnormal_.data() + static_cast<std::size_t>(gb) * d;
+        if (!std::equal(na, na + d, nb2) || goffset_[ga] != goffset_[gb]) continue;
+        const int ra = find(a), rb = find(b);
+        if (ra == rb) continue;
+        parent_[rb] = ra;  // a seeded group's root is its seed: ra's plane, equal to rb's
+        merged = true;
+      }
+    }
+    return merged;
+  }
+
+  /// Whether a vertex of the ridge of engine facet f opposite its slot k was dropped in step 5.
+  bool ridge_lost_vertex(int f, int k) const {
+    const int* v = engine_.fverts(f);
+    for (int i = 0; i < engine_.dim(); ++i)
+      if (i != k && redundant_[static_cast<std::size_t>(v[i])]) return true;
+    return false;
+  }
+
+  /// Whether the sorted index lists a and b have at least `need` elements in common.
+  static bool share_at_least(const std::vector<int>& a, const std::vector<int>& b, int need) {
+    int common = 0;
+    auto i = a.begin(), j = b.begin();
+    while (i != a.end() && j != b.end() && common < need) {
+      if (*i < *j) {
+        ++i;
+      } else if (*j < *i) {
+        ++j;
+      } else {
+        ++common;
+        ++i;
+        ++j;
+      }
+    }
+    return common >= need;
   }
 
   /// Index of neighbour g in engine facet f's neighbour list (the slot of f's vertex opposite
@@ -953,27 +1055,36 @@ class QuickhullWorkspace {
   }
 
   /// True if the ridge of engine facet f opposite its slot k (d − 1 vertices) spans a
-  /// (d − 2)-flat by more than tol: greedy Gram-Schmidt, each step taking the vertex farthest
-  /// from the flat of those taken. Facet vertex lists are sorted, so both facets on a ridge
-  /// compute the same answer.
-  bool ridge_spans(int f, int k, int d, Real tol) const {
+  /// (d − 2)-flat by more than tol (points_span). Facet vertex lists are sorted, so both
+  /// facets on a ridge compute the same answer.
+  bool ridge_spans(int f, int k, int d, Real tol) {
     const int* v = engine_.fverts(f);
     int idx[detail::kHullMaxDim];
     int m = 0;
     for (int i = 0; i < d; ++i)
       if (i != k) idx[m++] = v[i];
-    Real r[detail::kHullMaxDim * detail::kHullMaxDim];
-    bool used[detail::kHullMaxDim] = {};
+    return points_span(idx, m, d - 2, tol);
+  }
+
+  /// True if the m points idx[0..m) span a `rank`-flat by more than tol: greedy Gram-Schmidt
+  /// on the edges from idx[0], each step taking the point farthest from the flat of those
+  /// taken, `rank` steps, each farther than tol. O(m · d · rank).
+  bool points_span(const int* idx, int m, int rank, Real tol) {
+    const int d = engine_.dim();
+    if (m < rank + 1) return false;
+    span_edges_.resize(static_cast<std::size_t>(m) * d);
+    span_used_.assign(static_cast<std::size_t>(m), 0);
+    Real* r = span_edges_.data();
     const Real* x0 = engine_.point(idx[0]);
     for (int j = 1; j < m; ++j) {
       const Real* x = engine_.point(idx[j]);
       for (int i = 0; i < d; ++i) r[(j - 1) * d + i] = x[i] - x0[i];
     }
-    for (int step = 0; step < m - 1; ++step) {
+    for (int step = 0; step < rank; ++step) {
       int best = -1;
       Real best_norm = 0;
       for (int j = 0; j < m - 1; ++j) {
-        if (used[j]) continue;
+        if (span_used_[static_cast<std::size_t>(j)]) continue;
         Real s = 0;
         for (int i = 0; i < d; ++i) s += r[j * d + i] * r[j * d + i];
         if (best < 0 || s > best_norm) {
@@ -983,10 +1094,10 @@ class QuickhullWorkspace {
       }
       best_norm = std::sqrt(best_norm);
       if (!(best_norm > tol)) return false;
-      used[best] = true;
+      span_used_[static_cast<std::size_t>(best)] = 1;
       const Real* q = r + best * d;
       for (int j = 0; j < m - 1; ++j) {
-        if (used[j]) continue;
+        if (span_used_[static_cast<std::size_t>(j)]) continue;
         Real s = 0;
         for (int i = 0; i < d; ++i) s += q[i] * r[j * d + i];
         s /= best_norm * best_norm;
@@ -1300,6 +1411,9 @@ class QuickhullWorkspace {
   std::vector<Real> snormal_, soffset_;  // group_by_seed_planes: seed planes (d >= 4)
   std::vector<unsigned char> touched_;
   std::vector<int> scratch_vertices_;  // simplicial_support_shortfall
+  std::vector<Real> span_edges_;       // points_span: edge vectors
+  std::vector<char> span_used_;        // points_span: edges taken
+  std::vector<int> span_idx_;          // step 6b: a group's extreme vertices
   std::vector<Real> sdet_;             // oriented_volume: signed cone of each simplex
   std::vector<signed char> osign_;     // oriented_volume: orientation of each simplex
   std::vector<int> rank_;              // oriented_volume: per simplex, its slots' sorted ranks
@@ -1345,17 +1459,21 @@ void QuickhullWorkspace<Scalar, Dim>::run(const QuickhullOptions<Scalar>& option
     // 4-D and up: the tolerance-based build, and the exact construction in d dimensions
     // ("Exact construction in d dimensions") where that build left points outside or
     // collapsed (bug B10), or when the options ask for it.
+    // (exact d-D signs need products of d coordinate differences that do not overflow)
     bool exact = false;
+    bool may_build_exact = d >= 4 && maxabs <= Real(1e40);
     if (d == 3) {
       exact = engine_.build_exact3(tol);
-    } else if (d >= 4 && options.exact_construction) {
+    } else if (may_build_exact && options.exact_construction) {
       exact = engine_.build_exact(tol);
+      if (!exact) engine_.compute_rank(tol);  // (resets the pivots for the build below)
+      may_build_exact = false;                // it failed: do not retry it below
     }
     if (!exact) {
-      skipped_ = tolerance_build(tol, radius, maxabs, d, d >= 4);
+      skipped_ = tolerance_build(tol, radius, maxabs, d, may_build_exact);
       if (d >= 4) {
         if (skipped_ == 0) skipped_ = simplicial_support_shortfall(tol);
-        if (skipped_ > 0) {
+        if (skipped_ > 0 && may_build_exact) {
           exact = engine_.build_exact(tol);
           if (exact) {
             skipped_ = 0;

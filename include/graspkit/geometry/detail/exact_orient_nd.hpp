@@ -14,7 +14,9 @@
 // expansion organised by column subsets (the minors of the first k rows over every k-subset of
 // the columns, from those of the first k - 1 rows), (d + 1) 2^d scalings in all and no
 // division, so it is exact for any double input unless a product of d coordinates underflows
-// (nonzero coordinates below ~1e-300^(1/d)). It is slow (tens of microseconds in 6-D) and is
+// (nonzero coordinates below ~1e-300^(1/d)) or overflows (coordinate differences above
+// ~1e300^(1/d), 1e50 in 6-D; the workspace uses the exact construction only for max|x| below
+// 1e40). It is slow (tens of microseconds in 6-D) and is
 // meant to be called only where a floating-point filter cannot decide the sign. Needs IEEE
 // double arithmetic with round-to-nearest (no -ffast-math, no x87 extended precision).
 
@@ -112,10 +114,13 @@ class ExactOrientation {
   /// sign may still be nonzero). det M = det A, A the d x d matrix of the rows x_i − x_d,
   /// evaluated by the same cofactor expansion over column subsets as the exact stage, with the
   /// permanent of |A| alongside. Rounding the d² differences and the products and sums of the
-  /// expansion (at most 3d roundings along any term) moves the result by at most
-  /// γ_3d · perm|A| (γ_n = n u / (1 − n u), u = 2^-53; Higham's bound for sums of products);
-  /// the sign is taken when |det| exceeds 4 d eps · perm|A| (eps = 2u), which is above that.
-  /// (d + 1)·2^(d−1) multiply-adds: ~100 flops in 4-D, ~600 in 6-D.
+  /// expansion (d(d+3)/2 − 1 roundings along any term: one difference per factor, d products,
+  /// and the sums of each level) moves the result by at most γ_{d(d+3)/2} · perm|A|
+  /// (γ_n = n u / (1 − n u), u = 2^-53; Higham's bound for sums of products); the sign is
+  /// taken when |det| exceeds 4 d eps · perm|A| = 8 d u · perm|A| (eps = 2u), which is above
+  /// that for d ≤ 13. Undecided (0) when perm|A| is below 2^-900, where the products may
+  /// underflow and the bound no longer holds. d·2^(d−1) multiply-adds: ~100 flops in 4-D, ~600
+  /// in 6-D.
   static int filtered_sign(int d, const double* const* rows) {
     constexpr int kMax = 8;
     double a[kMax][kMax];
@@ -143,6 +148,7 @@ class ExactOrientation {
       val[mask] = v;
       per[mask] = p;
     }
+    if (!(per[full] >= 0x1p-900)) return 0;  // underflow (or NaN): leave it to the exact stage
     const double bound = 4 * d * 2.220446049250313e-16 * per[full];
     const double det = val[full];
     return det > bound ? 1 : det < -bound ? -1 : 0;

@@ -252,6 +252,8 @@ class QuickhullEngine {
           std::swap(nb[j - 1], nb[j]);
           fsign_[f] = static_cast<signed char>(-fsign_[f]);  // a transposition flips it
         }
+      // cached cofactors belong to the old vertex order
+      if (static_cast<std::size_t>(f) < fcof_.size()) fcof_[f] = kNoCofactors;
     }
   }
 
