@@ -79,12 +79,13 @@ void Eps_Qhull(benchmark::State& state) {
   }
 }
 
-void Eps_GraspkitQuickhull(benchmark::State& state) {
+/// ε from graspkit's full hull of the wrench case, built with `options`.
+void eps_full_hull(benchmark::State& state, const graspkit::QuickhullOptions<double>& options) {
   const Case& c = wrench_case(state);
   graspkit::QuickhullWorkspace<double, 6> ws;
   int facets = 0;
   for (auto _ : state) {
-    const auto& h = ws.compute(c.w);
+    const auto& h = ws.compute(c.w, options);
     double e = h.min_offset();
     benchmark::DoNotOptimize(e);
     facets = h.num_facets();
@@ -92,21 +93,14 @@ void Eps_GraspkitQuickhull(benchmark::State& state) {
   state.counters["facets"] = facets;
 }
 
+void Eps_GraspkitQuickhull(benchmark::State& state) { eps_full_hull(state, {}); }
+
 // The exact construction forced (QuickhullOptions::exact_construction): its cost on grasp sets,
 // whose default path never needs it.
 void Eps_GraspkitQuickhullExact(benchmark::State& state) {
-  const Case& c = wrench_case(state);
-  graspkit::QuickhullWorkspace<double, 6> ws;
   graspkit::QuickhullOptions<double> exact;
   exact.exact_construction = true;
-  int facets = 0;
-  for (auto _ : state) {
-    const auto& h = ws.compute(c.w, exact);
-    double e = h.min_offset();
-    benchmark::DoNotOptimize(e);
-    facets = h.num_facets();
-  }
-  state.counters["facets"] = facets;
+  eps_full_hull(state, exact);
 }
 
 void Eps_GraspkitFerrariCanny(benchmark::State& state) {
@@ -203,26 +197,27 @@ int qhull_facet_count(const Eigen::MatrixBase<Derived>& p) {
   return run.qh()->num_facets;
 }
 
-void Hull3D_Qhull(benchmark::State& state) {
-  const Case3& c = case3(state);
+/// Times `hull()` (which builds one hull and returns its facet count) and reports the count.
+template <typename Hull>
+void time_hull(benchmark::State& state, Hull&& hull) {
   int facets = 0;
   for (auto _ : state) {
-    facets = qhull_facet_count(c.p);
+    facets = hull();
     benchmark::DoNotOptimize(facets);
   }
   state.counters["facets"] = facets;
+}
+
+void Hull3D_Qhull(benchmark::State& state) {
+  const Case3& c = case3(state);
+  time_hull(state, [&] { return qhull_facet_count(c.p); });
   state.SetComplexityN(c.p.cols());
 }
 
 void Hull3D_Graspkit(benchmark::State& state) {
   const Case3& c = case3(state);
   graspkit::QuickhullWorkspace<double, 3> ws;
-  int facets = 0;
-  for (auto _ : state) {
-    facets = ws.compute(c.p).num_facets();
-    benchmark::DoNotOptimize(facets);
-  }
-  state.counters["facets"] = facets;
+  time_hull(state, [&] { return ws.compute(c.p).num_facets(); });
   state.SetComplexityN(c.p.cols());
 }
 
@@ -263,23 +258,13 @@ const CaseNd& case_nd(benchmark::State& state) {
 
 void HullNoisyNd_Qhull(benchmark::State& state) {
   const CaseNd& c = case_nd(state);
-  int facets = 0;
-  for (auto _ : state) {
-    facets = qhull_facet_count(c.p);
-    benchmark::DoNotOptimize(facets);
-  }
-  state.counters["facets"] = facets;
+  time_hull(state, [&] { return qhull_facet_count(c.p); });
 }
 
 void HullNoisyNd_Graspkit(benchmark::State& state) {
   const CaseNd& c = case_nd(state);
   graspkit::QuickhullWorkspace<double, Eigen::Dynamic> ws;
-  int facets = 0;
-  for (auto _ : state) {
-    facets = ws.compute(c.p).num_facets();
-    benchmark::DoNotOptimize(facets);
-  }
-  state.counters["facets"] = facets;
+  time_hull(state, [&] { return ws.compute(c.p).num_facets(); });
 }
 
 BENCHMARK(HullNoisyNd_Qhull)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
@@ -311,24 +296,14 @@ const Case3* mesh_case(benchmark::State& state) {
 void HullMesh_Qhull(benchmark::State& state) {
   const Case3* c = mesh_case(state);
   if (!c) return;
-  int facets = 0;
-  for (auto _ : state) {
-    facets = qhull_facet_count(c->p);
-    benchmark::DoNotOptimize(facets);
-  }
-  state.counters["facets"] = facets;
+  time_hull(state, [&] { return qhull_facet_count(c->p); });
 }
 
 void HullMesh_Graspkit(benchmark::State& state) {
   const Case3* c = mesh_case(state);
   if (!c) return;
   graspkit::QuickhullWorkspace<double, 3> ws;
-  int facets = 0;
-  for (auto _ : state) {
-    facets = ws.compute(c->p).num_facets();
-    benchmark::DoNotOptimize(facets);
-  }
-  state.counters["facets"] = facets;
+  time_hull(state, [&] { return ws.compute(c->p).num_facets(); });
 }
 
 BENCHMARK(HullMesh_Qhull)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);

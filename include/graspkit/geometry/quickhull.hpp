@@ -575,7 +575,6 @@ class QuickhullWorkspace {
         for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t)
           incid_[static_cast<std::size_t>(cursor_[gv_[t]]++)] = g;
       redundant_.assign(static_cast<std::size_t>(n), 0);
-      hull_.vertices_.clear();
       span_dropped = false;
       any_redundant = false;
       for (int v = 0; v < n; ++v) {
@@ -589,8 +588,6 @@ class QuickhullWorkspace {
         if (!extreme) {
           any_redundant = true;
           redundant_[static_cast<std::size_t>(v)] = 1;
-        } else {
-          hull_.vertices_.push_back(v);
         }
       }
       // 6. repair: a group that is flat, or keeps fewer than d extreme vertices, is a fragment
@@ -628,32 +625,25 @@ class QuickhullWorkspace {
     //     the tolerance scale: vertices whose incident normals span R^d only within span_tol
     //     were dropped in step 5) keeps those of its dropped vertices that lie on at least d
     //     facets. Only groups that lost a vertex are tested.
-    bool restored = false;
+    const auto restorable = [&](int v) {
+      return redundant_[v] && vbegin_[v + 1] - vbegin_[v] >= d;
+    };
     for (int g = 0; g < num_groups && span_dropped; ++g) {
-      int dropped = 0;
-      for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) {
-        const int v = gv_[t];
-        dropped += redundant_[v] && vbegin_[v + 1] - vbegin_[v] >= d ? 1 : 0;
-      }
-      if (dropped == 0) continue;
+      const int* gb = gv_.data() + gvbegin_[g];
+      const int* ge = gv_.data() + gvbegin_[g + 1];
+      if (std::none_of(gb, ge, restorable)) continue;
       span_idx_.clear();
-      for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t)
-        if (!redundant_[gv_[t]]) span_idx_.push_back(gv_[t]);
+      for (const int* t = gb; t != ge; ++t)
+        if (!redundant_[*t]) span_idx_.push_back(*t);
       const int extreme = static_cast<int>(span_idx_.size());
       if (extreme >= d && points_span(span_idx_.data(), extreme, d - 1, tol)) continue;
-      for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) {
-        const int v = gv_[t];
-        if (redundant_[v] && vbegin_[v + 1] - vbegin_[v] >= d) {
-          redundant_[v] = 0;
-          restored = true;
-        }
-      }
+      for (const int* t = gb; t != ge; ++t)
+        if (restorable(*t)) redundant_[*t] = 0;
     }
-    if (restored) {
-      hull_.vertices_.clear();
-      for (int v = 0; v < n; ++v)
-        if (vbegin_[v + 1] > vbegin_[v] && !redundant_[v]) hull_.vertices_.push_back(v);
-    }
+    // the extreme vertices (step 5, with 6b's restored ones)
+    hull_.vertices_.clear();
+    for (int v = 0; v < n; ++v)
+      if (vbegin_[v + 1] > vbegin_[v] && !redundant_[v]) hull_.vertices_.push_back(v);
     // 7. output
     hull_.normals_.resize(d, num_groups);
     hull_.offsets_.resize(num_groups);
@@ -712,14 +702,14 @@ class QuickhullWorkspace {
     const int s = static_cast<int>(simp_.size());
     for (int a = 0; a < s; ++a) {
       const int ga = group_[a];
-      const int* nb = engine_.fnbrs(simp_[a]);
+      const int* nbr = engine_.fnbrs(simp_[a]);
       for (int k = 0; k < d; ++k) {
-        const int b = loc_[nb[k]];
+        const int b = loc_[nbr[k]];
         const int gb = group_[b];
         if (gb <= ga) continue;  // each pair of groups from its lower side
         const long double* na = gnormal_.data() + static_cast<std::size_t>(ga) * d;
-        const long double* nb2 = gnormal_.data() + static_cast<std::size_t>(gb) * d;
-        if (!std::equal(na, na + d, nb2) || goffset_[ga] != goffset_[gb]) continue;
+        const long double* nb = gnormal_.data() + static_cast<std::size_t>(gb) * d;
+        if (!std::equal(na, na + d, nb) || goffset_[ga] != goffset_[gb]) continue;
         const int ra = find(a), rb = find(b);
         if (ra == rb) continue;
         parent_[rb] = ra;  // a seeded group's root is its seed: ra's plane, equal to rb's
@@ -813,19 +803,12 @@ class QuickhullWorkspace {
     rank_.resize(static_cast<std::size_t>(s) * d);
     int start = 0;
     for (int a = 0; a < s; ++a) {
-      // slot ranks within the sorted vertex list, and the parity of the sorting permutation
-      const int* v = engine_.fverts(simp_[a]);
+      // slot ranks within the sorted vertex list, and the det over that list
       int* r = rank_.data() + static_cast<std::size_t>(a) * d;
-      int inversions = 0;
-      for (int i = 0; i < d; ++i) {
-        int below = 0;
-        for (int j = 0; j < d; ++j) below += v[j] < v[i] ? 1 : 0;
-        for (int j = i + 1; j < d; ++j) inversions += v[i] > v[j] ? 1 : 0;
-        r[i] = below;
-      }
+      for (int i = 0; i < d; ++i) r[i] = vertex_rank(simp_[a], i);
       // (group_by_seed_planes left det[v − c] over the engine's vertex order in sdet_)
       const Real det = have_dets ? sdet_[static_cast<std::size_t>(a)] : simplex_det(a, d, c);
-      sdet_[static_cast<std::size_t>(a)] = inversions % 2 == 0 ? det : -det;
+      sdet_[static_cast<std::size_t>(a)] = list_parity(simp_[a]) * det;
       if (std::abs(sdet_[static_cast<std::size_t>(a)]) >
           std::abs(sdet_[static_cast<std::size_t>(start)]))
         start = a;
@@ -1111,7 +1094,7 @@ class QuickhullWorkspace {
   /// from c.
   Real simplex_cone(int a, int d, const Real* c) const { return std::abs(simplex_det(a, d, c)); }
 
-  /// det[v_1 - c, ..., v_d - c] over simplex a's (sorted) vertices.
+  /// det[v_1 - c, ..., v_d - c] over simplex a's vertices in the engine's order.
   Real simplex_det(int a, int d, const Real* c) const {
     const int* v = engine_.fverts(simp_[a]);
     Real m[detail::kHullMaxDim * detail::kHullMaxDim];

@@ -109,9 +109,7 @@ class QuickhullEngine {
     }
     // Initial outside sets.
     for (int q = 0; q < n_; ++q) {
-      bool is_pivot = false;
-      for (int k = 0; k <= d; ++k) is_pivot |= pivots_[k] == q;
-      if (is_pivot) continue;
+      if (is_pivot(q)) continue;
       const Real* x = point(q);
       for (int f = 0; f <= d; ++f) {
         const Real dist = distance(f, x);
@@ -174,22 +172,9 @@ class QuickhullEngine {
   /// initial simplex is flat in exact arithmetic or a horizon is not a simple cycle, which
   /// exact signs rule out.
   bool build_exact3(Real tol) {
-    exact_ = false;
-    tol_ = tol;
-    set_rotate_tol();
-    clear_facets();
-    fsign_.clear();
-    pnext_.assign(static_cast<std::size_t>(n_), -1);
-    vstamp_.assign(static_cast<std::size_t>(n_), 0);
+    begin_exact_build(tol);
     xstart_.assign(static_cast<std::size_t>(n_), -1);
     xend_.assign(static_cast<std::size_t>(n_), -1);
-    stamp_ = 0;
-    skipped_ = 0;
-    requeued_ = 0;
-    dirty_ = false;
-    deferred_.clear();
-    simplex_centroid(pts_.data(), 3, pivots_, interior_);
-    extent(&ext_maxabs_, &ext_radius_);
     // Initial simplex: facet k omits pivot k, its neighbour across pivot j is facet j; the
     // omitted pivot lies on the inner side.
     for (int k = 0; k <= 3; ++k) {
@@ -201,26 +186,94 @@ class QuickhullEngine {
       fsign_[f] = static_cast<signed char>(-s);
       exact_plane(f);
     }
+    return finish_exact_build();
+  }
+
+  /// The common start of build_exact3() and build_exact(): state reset, interior point and
+  /// extent.
+  void begin_exact_build(Real tol) {
+    exact_ = false;
+    exhausted_ = false;
+    tol_ = tol;
+    set_rotate_tol();
+    clear_facets();
+    fsign_.clear();
+    fcof_.clear();
+    cofpool_.clear();
+    pnext_.assign(static_cast<std::size_t>(n_), -1);
+    vstamp_.assign(static_cast<std::size_t>(n_), 0);
+    stamp_ = 0;
+    skipped_ = 0;
+    requeued_ = 0;
+    dirty_ = false;
+    deferred_.clear();
+    pending_.clear();
+    simplex_centroid(pts_.data(), dim(), pivots_, interior_);
+    extent(&ext_maxabs_, &ext_radius_);
+  }
+
+  /// The common end of build_exact3() and build_exact(), once the initial simplex has its
+  /// signs and planes: each non-pivot point goes to the first initial facet it is exactly
+  /// above, then Quickhull runs until no facet has an outside point. False if an insertion
+  /// failed (a horizon that did not close).
+  bool finish_exact_build() {
+    const int d = dim();
     for (int q = 0; q < n_; ++q) {
-      if (q == pivots_[0] || q == pivots_[1] || q == pivots_[2] || q == pivots_[3]) continue;
+      if (is_pivot(q)) continue;
       const Real* x = point(q);
-      for (int f = 0; f <= 3; ++f)
-        if (above3(f, x)) {
+      for (int f = 0; f <= d; ++f)
+        if (above_exact(f, x)) {
           push_outside(f, q, distance(f, x));
           break;
         }
     }
-    for (int f = 0; f <= 3; ++f)
+    for (int f = 0; f <= d; ++f)
       if (fhead_[f] >= 0) pending_.push_back(f);
     while (!pending_.empty()) {
       const int f0 = pending_.back();
       pending_.pop_back();
       if (!falive_[f0] || fhead_[f0] < 0) continue;
-      if (!insert_exact3(ffar_[f0], f0)) return false;
+      const bool ok = d == 3 ? insert_exact3(ffar_[f0], f0) : insert_exact_nd(ffar_[f0], f0);
+      if (!ok) {
+        pending_.clear();
+        return false;
+      }
     }
     exact_ = true;
     sort_exact_facets();
     return true;
+  }
+
+  /// Whether input point q is one of the d + 1 pivots of compute_rank().
+  bool is_pivot(int q) const {
+    for (int k = 0; k <= dim(); ++k)
+      if (pivots_[k] == q) return true;
+    return false;
+  }
+
+  /// Exact test: x strictly on the outer side of facet f of an exact construction.
+  bool above_exact(int f, const Real* x) const {
+    return dim() == 3 ? above3(f, x) : above_nd(f, x);
+  }
+
+  /// Facets visible from x in an exact construction (begin_attempt() seeded visible_ with
+  /// one): the connected set of facets x is exactly above, grown across neighbours, and the
+  /// horizon ridges between them and the kept facets.
+  void find_exact_visible(const Real* x) {
+    const int d = dim();
+    for (std::size_t i = 0; i < visible_.size(); ++i) {
+      const int f = visible_[i];
+      const int* nb = fnbrs(f);
+      for (int k = 0; k < d; ++k) {
+        const int g = nb[k];
+        if (fstamp_[g] != stamp_) {
+          fstamp_[g] = stamp_;
+          fdel_[g] = above_exact(g, x) ? 1 : 0;
+          if (fdel_[g]) visible_.push_back(g);
+        }
+        if (!fdel_[g]) horizon_.push_back(Horizon{f, k, g, 0, 0});
+      }
+    }
   }
 
   /// Facet f (allocated k-th, ids 0..d in order) of the initial simplex over the pivots: it
@@ -335,21 +388,8 @@ class QuickhullEngine {
   /// edges run in opposite directions). Horizon vertices map to the new triangle whose edge
   /// starts (xstart_) and ends (xend_) there, which links the cone.
   bool insert_exact3(int p, int f0) {
-    const Real* x = point(p);
     begin_attempt(f0);
-    for (std::size_t i = 0; i < visible_.size(); ++i) {
-      const int f = visible_[i];
-      const int* nb = fnbrs(f);
-      for (int k = 0; k < 3; ++k) {
-        const int g = nb[k];
-        if (fstamp_[g] != stamp_) {
-          fstamp_[g] = stamp_;
-          fdel_[g] = above3(g, x) ? 1 : 0;
-          if (fdel_[g]) visible_.push_back(g);
-        }
-        if (!fdel_[g]) horizon_.push_back(Horizon{f, k, g, 0, 0});
-      }
-    }
+    find_exact_visible(point(p));
     newf_.clear();
     bool simple = true;
     for (const Horizon& h : horizon_) {
@@ -381,15 +421,15 @@ class QuickhullEngine {
       xend_[fverts(nf)[2]] = -1;
     }
     if (!simple || horizon_.empty()) return false;
-    commit_exact(p, false);
+    commit_exact(p);
     return true;
   }
 
-  /// The common end of insert_exact3() and insert_exact_nd() (`nd`), once the new facets are
+  /// The common end of insert_exact3() and insert_exact_nd(), once the new facets are
   /// linked: kept horizon facets point to the new facets, which get their planes and bounds,
   /// and the deleted facets' outside points go to the first new facet they are exactly above
   /// (or are dropped: exactly inside).
-  void commit_exact(int p, bool nd) {
+  void commit_exact(int p) {
     const int d = dim();
     for (std::size_t i = 0; i < horizon_.size(); ++i) {
       int* nb = mnbrs(horizon_[i].kept);
@@ -398,10 +438,10 @@ class QuickhullEngine {
           nb[k] = newf_[i];
           break;
         }
-      if (nd) {
-        exact_plane_nd(newf_[i]);
-      } else {
+      if (d == 3) {
         exact_plane(newf_[i]);
+      } else {
+        exact_plane_nd(newf_[i]);
       }
     }
     for (const int f : visible_) {
@@ -411,7 +451,7 @@ class QuickhullEngine {
         if (q != p) {
           const Real* xq = point(q);
           for (const int nf : newf_)
-            if (nd ? above_nd(nf, xq) : above3(nf, xq)) {
+            if (above_exact(nf, xq)) {
               push_outside(nf, q, distance(nf, xq));
               break;
             }
@@ -439,22 +479,7 @@ class QuickhullEngine {
   /// which exact signs rule out.
   bool build_exact(Real tol) {
     const int d = dim();
-    exact_ = false;
-    tol_ = tol;
-    set_rotate_tol();
-    clear_facets();
-    fsign_.clear();
-    fcof_.clear();
-    cofpool_.clear();
-    pnext_.assign(static_cast<std::size_t>(n_), -1);
-    vstamp_.assign(static_cast<std::size_t>(n_), 0);
-    stamp_ = 0;
-    skipped_ = 0;
-    requeued_ = 0;
-    dirty_ = false;
-    deferred_.clear();
-    simplex_centroid(pts_.data(), d, pivots_, interior_);
-    extent(&ext_maxabs_, &ext_radius_);
+    begin_exact_build(tol);
     // Initial simplex: facet k omits pivot k, its neighbour across pivot j is facet j; the
     // omitted pivot lies on the inner side, and so must the interior point.
     for (int k = 0; k <= d; ++k) {
@@ -465,31 +490,7 @@ class QuickhullEngine {
       fsign_[f] = static_cast<signed char>(-s);
       exact_plane_nd(f);
     }
-    for (int q = 0; q < n_; ++q) {
-      bool is_pivot = false;
-      for (int k = 0; k <= d; ++k) is_pivot |= pivots_[k] == q;
-      if (is_pivot) continue;
-      const Real* x = point(q);
-      for (int f = 0; f <= d; ++f)
-        if (above_nd(f, x)) {
-          push_outside(f, q, distance(f, x));
-          break;
-        }
-    }
-    for (int f = 0; f <= d; ++f)
-      if (fhead_[f] >= 0) pending_.push_back(f);
-    while (!pending_.empty()) {
-      const int f0 = pending_.back();
-      pending_.pop_back();
-      if (!falive_[f0] || fhead_[f0] < 0) continue;
-      if (!insert_exact_nd(ffar_[f0], f0)) {
-        pending_.clear();
-        return false;
-      }
-    }
-    exact_ = true;
-    sort_exact_facets();
-    return true;
+    return finish_exact_build();
   }
 
   /// Exact sign of orient(v_0, ..., v_{d-1}, x) over facet f's vertices (without its fsign_):
@@ -617,21 +618,8 @@ class QuickhullEngine {
   /// new facet they lie exactly above.
   bool insert_exact_nd(int p, int f0) {
     const int d = dim();
-    const Real* x = point(p);
     begin_attempt(f0);
-    for (std::size_t i = 0; i < visible_.size(); ++i) {
-      const int f = visible_[i];
-      const int* nb = fnbrs(f);
-      for (int k = 0; k < d; ++k) {
-        const int g = nb[k];
-        if (fstamp_[g] != stamp_) {
-          fstamp_[g] = stamp_;
-          fdel_[g] = above_nd(g, x) ? 1 : 0;
-          if (fdel_[g]) visible_.push_back(g);
-        }
-        if (!fdel_[g]) horizon_.push_back(Horizon{f, k, g, 0, 0});
-      }
-    }
+    find_exact_visible(point(p));
     if (horizon_.empty()) return false;
     newf_.clear();
     for (const Horizon& h : horizon_) {
@@ -661,7 +649,7 @@ class QuickhullEngine {
       newf_.clear();
       return false;
     }
-    commit_exact(p, true);
+    commit_exact(p);
     return true;
   }
 
