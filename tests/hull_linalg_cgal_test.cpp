@@ -190,6 +190,45 @@ TEST(AccurateNullVector, MatchesTheExactNormalOfSliverSimplices) {
   }
 }
 
+// The exact d-D construction reads R from householder_null_vector() for its plane-error bound
+// (quickhull_engine.hpp, exact_plane_nd): R^T R = A^T A, min |R_jj| is the return value, R's
+// diagonal magnitudes are Eigen's Householder QR's, and the normal is a unit vector orthogonal
+// to A's columns.
+TEST(HouseholderNullVector, LeavesTheRFactorOfTheColumns) {
+  std::mt19937 rng{605};
+  std::normal_distribution<double> g;
+  const double eps = std::numeric_limits<double>::epsilon();
+  for (const int d : {2, 3, 4, 5, 6}) {
+    for (int t = 0; t < 20; ++t) {
+      const int m = d - 1;
+      Eigen::MatrixXd am(d, m);
+      for (int j = 0; j < m; ++j)
+        for (int i = 0; i < d; ++i) am(i, j) = g(rng);
+      if (t % 4 == 1) am.col(m - 1) = am.col(0) * 0.5 + 1e-9 * am.col(m - 1);  // ill-conditioned
+      double a[graspkit::detail::kHullMaxDim * graspkit::detail::kHullMaxDim];
+      for (int j = 0; j < m; ++j)
+        for (int i = 0; i < d; ++i) a[j * d + i] = am(i, j);
+      double n[graspkit::detail::kHullMaxDim];
+      const double rmin = graspkit::detail::householder_null_vector(a, d, n);
+      Eigen::MatrixXd r = Eigen::MatrixXd::Zero(m, m);
+      for (int j = 0; j < m; ++j)
+        for (int i = 0; i <= j; ++i) r(i, j) = a[j * d + i];
+      const double scale = am.squaredNorm();
+      EXPECT_LE((r.transpose() * r - am.transpose() * am).cwiseAbs().maxCoeff(), 64 * eps * scale)
+          << "d=" << d << " t=" << t;
+      EXPECT_EQ(rmin, r.diagonal().cwiseAbs().minCoeff()) << "d=" << d << " t=" << t;
+      const Eigen::HouseholderQR<Eigen::MatrixXd> qr(am);
+      const Eigen::MatrixXd re = qr.matrixQR().topRows(m).triangularView<Eigen::Upper>();
+      for (int j = 0; j < m; ++j)
+        EXPECT_NEAR(std::abs(r(j, j)), std::abs(re(j, j)), 64 * eps * std::sqrt(scale))
+            << "d=" << d << " t=" << t << " j=" << j;
+      const Eigen::VectorXd nv = Eigen::Map<Eigen::VectorXd>(n, d);
+      EXPECT_NEAR(nv.norm(), 1.0, 4 * eps);
+      EXPECT_LE((am.transpose() * nv).cwiseAbs().maxCoeff(), 64 * eps * std::sqrt(scale));
+    }
+  }
+}
+
 TEST(AccurateNullVector, StartsFromAnAxisWhenTheEstimateLiesInTheSpan) {
   // The estimate is a difference vector (inside the simplex's span): the result is still the
   // exact normal, oriented to have a non-negative component along the estimate.

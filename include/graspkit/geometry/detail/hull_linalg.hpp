@@ -71,21 +71,23 @@ inline void simplex_centroid(const double* pts, int d, const int* simplex, doubl
 }
 
 /// Unit vector orthogonal to the m = d-1 columns of `a` (d x m, column-major, leading dimension
-/// d), computed by Householder QR: the last column of Q. Backward stable; the columns are
-/// overwritten. `out` receives d entries. T is double or long double. Returns min_j |R_jj|,
-/// a conditioning indicator (0 if the columns are dependent).
+/// d), computed by Householder QR: the last column of Q. Backward stable. The columns are
+/// overwritten: on return the upper triangle of `a` (entries i <= j of column j) holds the
+/// factor R of a = QR, diagonal included; the entries below it are scratch. `out` receives d
+/// entries. T is double or long double. Returns min_j |R_jj|, a conditioning indicator (0 if
+/// the columns are dependent).
 template <typename T>
 inline T householder_null_vector(T* a, int d, T* out) {
   T rmin = std::numeric_limits<T>::infinity();
   const int m = d - 1;
-  T vs[kHullMaxDim * kHullMaxDim];  // Householder vectors, column j stored at vs + j*d
-  bool used[kHullMaxDim];
+  T vs[kHullMaxDim * kHullMaxDim];  // Householder vectors, column j stored at vs + j*d (i >= j)
+  T scales[kHullMaxDim];            // 2 / |v_j|², 0 for an unused reflection
   for (int j = 0; j < m; ++j) {
     T* col = a + j * d;
     T norm2 = 0;
     for (int i = j; i < d; ++i) norm2 += col[i] * col[i];
     T* v = vs + j * d;
-    used[j] = false;
+    scales[j] = 0;
     if (!(norm2 > 0)) {
       rmin = 0;
       continue;
@@ -93,13 +95,14 @@ inline T householder_null_vector(T* a, int d, T* out) {
     const T norm = std::sqrt(norm2);
     rmin = std::min(rmin, norm);
     const T alpha = col[j] > 0 ? -norm : norm;
-    for (int i = 0; i < d; ++i) v[i] = i < j ? T(0) : col[i];
+    for (int i = j; i < d; ++i) v[i] = col[i];
     v[j] -= alpha;
+    col[j] = alpha;  // R_jj
     T vnorm2 = 0;
     for (int i = j; i < d; ++i) vnorm2 += v[i] * v[i];
     if (!(vnorm2 > 0)) continue;
-    used[j] = true;
     const T scale = T(2) / vnorm2;
+    scales[j] = scale;
     for (int c = j + 1; c < m; ++c) {
       T* cc = a + c * d;
       T s = 0;
@@ -111,14 +114,11 @@ inline T householder_null_vector(T* a, int d, T* out) {
   for (int i = 0; i < d; ++i) out[i] = 0;
   out[d - 1] = 1;
   for (int j = m - 1; j >= 0; --j) {
-    if (!used[j]) continue;
+    if (!(scales[j] > 0)) continue;
     const T* v = vs + j * d;
-    T vnorm2 = 0, s = 0;
-    for (int i = j; i < d; ++i) {
-      vnorm2 += v[i] * v[i];
-      s += v[i] * out[i];
-    }
-    s *= T(2) / vnorm2;
+    T s = 0;
+    for (int i = j; i < d; ++i) s += v[i] * out[i];
+    s *= scales[j];
     for (int i = j; i < d; ++i) out[i] -= s * v[i];
   }
   T n2 = 0;

@@ -533,44 +533,26 @@ class QuickhullEngine {
   /// (strictly inside), or where that is within the bound, of a point R along the normal.
   void exact_plane_nd(int f) {
     const int d = dim();
-    compute_plane(f);
+    Real r[kHullMaxDim * kHullMaxDim] = {};  // (d >= 4 here; zeroed for the compiler)
+    compute_plane(f, r);
     const int* v = fverts(f);
     Real* n = mnormal(f);
     const Real eps = std::numeric_limits<Real>::epsilon();
     const Real rho = 2 * d * eps * ext_maxabs_;
     Real rmax = 0;
     for (int k = 0; k < d; ++k) rmax = std::max(rmax, std::abs(distance(f, point(v[k]))));
-    // edge matrix, one column per edge, and the R of its modified Gram-Schmidt QR
-    Real q[kHullMaxDim * kHullMaxDim];
-    Real r[kHullMaxDim * kHullMaxDim] = {};
+    // the edge matrix's largest entry, for the singularity threshold on R's diagonal
     const int m = d - 1;
     const Real* x0 = point(v[0]);
     Real emax = 0;
     for (int j = 0; j < m; ++j) {
       const Real* xj = point(v[j + 1]);
-      for (int i = 0; i < d; ++i) {
-        q[j * d + i] = xj[i] - x0[i];
-        emax = std::max(emax, std::abs(q[j * d + i]));
-      }
+      for (int i = 0; i < d; ++i) emax = std::max(emax, std::abs(xj[i] - x0[i]));
     }
+    // R(i, j) = r[j * d + i], i <= j: the Householder factor of the edge matrix
     bool singular = false;
-    for (int j = 0; j < m && !singular; ++j) {
-      Real* qj = q + j * d;
-      for (int i = 0; i < j; ++i) {
-        const Real* qi = q + i * d;
-        Real s = 0;
-        for (int c = 0; c < d; ++c) s += qi[c] * qj[c];
-        r[i * m + j] = s;
-        for (int c = 0; c < d; ++c) qj[c] -= s * qi[c];
-      }
-      Real s = 0;
-      for (int c = 0; c < d; ++c) s += qj[c] * qj[c];
-      s = std::sqrt(s);
-      r[j * m + j] = s;
-      singular = !(s > 64 * d * eps * emax);
-      if (!singular)
-        for (int c = 0; c < d; ++c) qj[c] /= s;
-    }
+    for (int j = 0; j < m; ++j)
+      singular = singular || !(std::abs(r[j * d + j]) > 64 * d * eps * emax);
     Real bound = std::numeric_limits<Real>::infinity();
     if (!singular) {
       // ||R⁻¹||_F by back substitution, one column of R⁻¹ at a time
@@ -579,8 +561,8 @@ class QuickhullEngine {
       for (int j = 0; j < m; ++j) {
         for (int i = j; i >= 0; --i) {
           Real s = i == j ? Real(1) : Real(0);
-          for (int c = i + 1; c <= j; ++c) s -= r[i * m + c] * col[c];
-          col[i] = s / r[i * m + i];
+          for (int c = i + 1; c <= j; ++c) s -= r[c * d + i] * col[c];
+          col[i] = s / r[i * d + i];
           frob += col[i] * col[i];
         }
       }
@@ -913,8 +895,10 @@ class QuickhullEngine {
   /// is the mean of n^T v over the vertices. A sliver simplex (height below sliver_height_:
   /// |edge| in 2-D, the smaller triangle height in 3-D, min |R_jj| of the QR otherwise) gets
   /// its normal recomputed in double-double arithmetic, because the double normal is only
-  /// accurate to about eps · extent / height. fsig_[f] receives min |R_jj| (d >= 4).
-  void compute_plane(int f) {
+  /// accurate to about eps · extent / height. fsig_[f] receives min |R_jj| (d >= 4). With
+  /// `r` (d >= 4, kHullMaxDim² entries), the upper triangle of r receives the Householder
+  /// factor R of the edge matrix [v_k − v_0] (R(i, j) = r[j·d + i], i <= j).
+  void compute_plane(int f, Real* r = nullptr) {
     const int d = dim();
     const int* v = mverts(f);
     Real* n = mnormal(f);
@@ -938,7 +922,8 @@ class QuickhullEngine {
       const Real c2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
       sliver = c2 < sliver_height_ * sliver_height_ * l2;
     } else {
-      Real a[kHullMaxDim * kHullMaxDim];
+      Real local[kHullMaxDim * kHullMaxDim];
+      Real* a = r ? r : local;
       for (int k = 1; k < d; ++k) {
         const Real* xk = point(v[k]);
         for (int i = 0; i < d; ++i) a[(k - 1) * d + i] = xk[i] - x0[i];
