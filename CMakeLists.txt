@@ -13,6 +13,7 @@ option(GRASPKIT_BUILD_EXAMPLES "Build graspkit's examples" ${_gk_top})
 option(GRASPKIT_INSTALL "Generate graspkit's install rules" ${_gk_top})
 option(GRASPKIT_WARNINGS_AS_ERRORS "Treat warnings as errors on graspkit's own targets" OFF)
 option(GRASPKIT_SANITIZE "Build tests with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(GRASPKIT_BUILD_DIAGNOSTICS "Build tests/diagnostics (hull structure report; not run by CI)" OFF)
 
 include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -87,6 +87,16 @@ foreach(src ${GRASPKIT_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 
+# Diagnostics for work on the hull's merged structure (prints checker error counts; asserts
+# nothing, so it is no test): -DGRASPKIT_BUILD_DIAGNOSTICS=ON.
+if(GRASPKIT_BUILD_DIAGNOSTICS)
+  add_executable(hull_structure_report diagnostics/hull_structure_report.cpp)
+  target_include_directories(hull_structure_report PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(hull_structure_report PRIVATE graspkit::graspkit graspkit_test_support
+                        GTest::gtest Qhull::qhull_r)
+  graspkit_own_target_flags(hull_structure_report)
+endif()
+
 # Every public header compiles on its own (a compile-time check: built in the Release stage,
 # not again in the sanitizer build, where it would run nothing).
 if(NOT GRASPKIT_SANITIZE)

@@ -112,10 +112,14 @@ TEST(QuickhullVsQhullGrasp, CoarseUserToleranceContainsEveryPointSeed8130Grasp36
 // Float hulls vs Qhull facet by facet (bug B5, structure part). Before the merge by seed planes
 // (docs/quickhull.md, "Merging by seed planes") 8 of the 25 sets failed the checker: merged-facet
 // vertices up to 7 tol off their plane (#1, #14, #20), adjacent facets coplanar within tol/2 (#8,
-// #23), a ridge in two neighbours (#19). Three still fail (#11, #14, #19: a ridge in two
-// neighbours, a vertex on fewer than Dim-1 shared ridges), below. #9 has affine rank 5 within
-// the float tolerance; RandomGraspsFloatContainEveryPoint checks it.
-constexpr int kFloatStructureFailures[] = {11, 14, 19};
+// #23), a ridge in two neighbours (#19). #14 was fixed in session 11: facet 186 (a cone's
+// 13-gon joined with a triangle) and two neighbours 2-3e-4 rad away shared six vertices
+// spanning a 5-flat, so vertices 38, 40, 41 lay on 4 shared ridges; one plane holds all three
+// within 1.1 tol and they are now one facet (merge_overlapping, docs/quickhull.md step 7).
+// Two still fail (#11, #19: a ridge in two neighbours, a vertex on fewer than Dim-1 shared
+// ridges; there the overlapping groups lie 180-300 tol apart), below. #9 has affine rank 5
+// within the float tolerance; RandomGraspsFloatContainEveryPoint checks it.
+constexpr int kFloatStructureFailures[] = {11, 19};
 
 bool is_float_structure_failure(int i) {
   return std::find(std::begin(kFloatStructureFailures), std::end(kFloatStructureFailures), i) !=
@@ -130,6 +134,17 @@ TEST(QuickhullVsQhullGrasp, RandomGraspsFloat) {
     expect_grasp_matches_qhull<float>(
         g.wrenches, g.description + " #" + std::to_string(i) + " (float)", float_compare_options());
   }
+}
+
+// Was a B5 structure failure until session 11 (see kFloatStructureFailures): float #14 of the
+// stream. Run on its own so that the sanitizer builds, which sample every 4th case of
+// RandomGraspsFloat, cover the overlapping-group merge too.
+TEST(QuickhullVsQhullGrasp, RandomGraspFloatStructure14) {
+  std::mt19937 rng{kSeed + 1};
+  for (int i = 0; i < 14; ++i) (void)random_grasp(rng);
+  const TestGrasp g = random_grasp(rng);
+  expect_grasp_matches_qhull<float>(g.wrenches, g.description + " #14 (float)",
+                                    float_compare_options());
 }
 
 // Known failures (bug B5, structure part, open): re-enable when fixed.

@@ -384,6 +384,8 @@ class QuickhullWorkspace {
     fold_.assign(static_cast<std::size_t>(s), 0);
     split_.assign(static_cast<std::size_t>(s), 0);
     orient_.assign(static_cast<std::size_t>(s), 2);  // 2: not computed yet
+    fit_.assign(static_cast<std::size_t>(s), 0);
+    tried_.clear();
     // 1. merge coplanar neighbours: region growing bounded by seed planes (an exact 3-D hull
     //    and d >= 4), or the pairwise merge of coplanar neighbours (2-D)
     const bool exact = engine_.exact();
@@ -425,6 +427,7 @@ class QuickhullWorkspace {
     int splits = 0;
     bool span_dropped = false;   // step 5 dropped a vertex that lies on d or more facets
     bool any_redundant = false;  // step 5 dropped a vertex
+    bool noisy = false;          // step 5's first pass dropped a vertex on d or more facets
     for (int pass = 0;; ++pass) {
       // 2. group ids in order of first appearance
       group_.assign(static_cast<std::size_t>(s), -1);
@@ -472,7 +475,12 @@ class QuickhullWorkspace {
         const int seed = seeded ? find(gsimp_[group_begin_[g]]) : gsimp_[group_begin_[g]];
         // the seed plane of a tolerance-based group (d >= 4), kept with its offset
         const bool seed_plane_kept = seeded && !exact;
-        if (seed_plane_kept) {
+        // a group joined across overlapping groups (step 6): the plane fitted to all of them
+        const bool fitted = seeded && fit_[static_cast<std::size_t>(seed)];
+        if (fitted) {
+          const LD* nf = fitn_.data() + static_cast<std::size_t>(seed) * d;
+          for (int i = 0; i < d; ++i) nrm[i] = nf[i];
+        } else if (seed_plane_kept) {
           // a group grown from a seed (d >= 4): the seed's plane, which holds every point
           // and every vertex of the group within tol
           const Real* ns = snormal_.data() + static_cast<std::size_t>(seed) * d;
@@ -516,30 +524,15 @@ class QuickhullWorkspace {
         bool refit = false;
         if (!seeded && m > d && hi - lo > static_cast<LD>(tol) / 4) {
           refit = true;
-          LD mean[detail::kHullMaxDim] = {};
-          for (int t = 0; t < m; ++t) {
-            const Real* x = engine_.point(gv[t]);
-            for (int i = 0; i < d; ++i) mean[i] += static_cast<LD>(x[i]);
-          }
-          for (int i = 0; i < d; ++i) mean[i] /= static_cast<LD>(m);
-          LD r[detail::kHullMaxDim * detail::kHullMaxDim] = {};
-          LD row[detail::kHullMaxDim];
-          for (int t = 0; t < m; ++t) {
-            const Real* x = engine_.point(gv[t]);
-            for (int i = 0; i < d; ++i) row[i] = static_cast<LD>(x[i]) - mean[i];
-            detail::givens_add_row(r, d, row);
-          }
-          detail::smallest_right_singular_vector(r, d, nrm);
-          LD nn = 0;
-          for (int i = 0; i < d; ++i) nn += nrm[i] * nrm[i];
-          nn = 1 / std::sqrt(nn);
-          for (int i = 0; i < d; ++i) nrm[i] *= nn;
+          least_squares_normal(gv, m, d, nrm);
           long_double_spread(gv, m, d, nrm, &lo, &hi);
         }
         LD side = 0;
         for (int i = 0; i < d; ++i) side += nrm[i] * static_cast<LD>(c[i]);
-        LD off = seed_plane_kept ? soffset_[static_cast<std::size_t>(seed)] : hi;
-        if (!seed_plane_kept && side > 0.5L * (lo + hi)) {
+        LD off = fitted            ? fito_[static_cast<std::size_t>(seed)]
+                 : seed_plane_kept ? soffset_[static_cast<std::size_t>(seed)]
+                                   : hi;
+        if (!seed_plane_kept && !fitted && side > 0.5L * (lo + hi)) {
           for (int i = 0; i < d; ++i) nrm[i] = -nrm[i];
           off = -lo;
         }
@@ -601,6 +594,12 @@ class QuickhullWorkspace {
       // could not join them (noise at the tolerance scale between them, bug B4).
       // (Only where step 5 dropped a vertex on d or more facets: on such noise.)
       if (seeded && !exact && span_dropped) merged = merge_equal_planes(d);
+      // Groups that share a full-dimensional piece of extreme vertices overlap (nearly
+      // coplanar groups folded over each other): one facet where one plane holds them. Not
+      // where step 5's first pass dropped a vertex on d or more facets (noise at the
+      // tolerance scale): there the plane fits cost 25-45 % of a 4-D/5-D hull.
+      if (pass == 0) noisy = span_dropped;
+      if (seeded && !noisy && merge_overlapping(num_groups, d, tol)) merged = true;
       for (int g = 0; g < num_groups; ++g) {
         int extreme = 0;
         for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) extreme += redundant_[gv_[t]] ? 0 : 1;
@@ -692,6 +691,229 @@ class QuickhullWorkspace {
     Real vol = oriented_volume(d, c, seeded && d >= 4, exact);
     if (!(vol >= 0)) vol = facet_cone_volume(num_groups, d, c, tol, seeded, exact, options);
     hull_.volume_ = static_cast<Scalar>(vol);
+  }
+
+  /// Unit normal of the least-squares plane of the m points idx (long double): the smallest
+  /// right singular vector of the centred points (Givens QR, then the SVD of R).
+  void least_squares_normal(const int* idx, int m, int d, long double* nrm) const {
+    using LD = long double;
+    LD mean[detail::kHullMaxDim] = {};
+    for (int t = 0; t < m; ++t) {
+      const Real* x = engine_.point(idx[t]);
+      for (int i = 0; i < d; ++i) mean[i] += static_cast<LD>(x[i]);
+    }
+    for (int i = 0; i < d; ++i) mean[i] /= static_cast<LD>(m);
+    LD r[detail::kHullMaxDim * detail::kHullMaxDim] = {};
+    LD row[detail::kHullMaxDim];
+    for (int t = 0; t < m; ++t) {
+      const Real* x = engine_.point(idx[t]);
+      for (int i = 0; i < d; ++i) row[i] = static_cast<LD>(x[i]) - mean[i];
+      detail::givens_add_row(r, d, row);
+    }
+    detail::smallest_right_singular_vector(r, d, nrm);
+    LD nn = 0;
+    for (int i = 0; i < d; ++i) nn += nrm[i] * nrm[i];
+    nn = 1 / std::sqrt(nn);
+    for (int i = 0; i < d; ++i) nrm[i] *= nn;
+  }
+
+  /// Step 6: joins a group with the adjacent groups whose extreme vertices it shares on a
+  /// (d-1)-flat (by more than tol). Two facets of a convex polytope meet in a face of
+  /// dimension d - 2 at most; sharing a full-dimensional piece means the groups overlap, as
+  /// where nearly coplanar groups fold over each other. The overlapping neighbours are taken
+  /// one at a time: one joins if the union still fits one plane (fit_union(): all vertices
+  /// within 0.75 tol of it, no input point more than tol above it, and every adjacent group
+  /// coplanar with it joining too). The joined group takes that plane. True if any were
+  /// joined. O(S·d) plus the shared vertex lists when nothing overlaps; the span test runs
+  /// only for neighbours sharing d or more extreme vertices.
+  bool merge_overlapping(int num_groups, int d, Real tol) {
+    using LD = long double;
+    bool merged = false;
+    failed_.clear();
+    num_groups_ = num_groups;
+    const std::size_t ng = static_cast<std::size_t>(num_groups);
+    gmark_.assign(ng, -1);
+    joined_.assign(ng, 0);
+    const auto blocked = [&](int g) {
+      return joined_[static_cast<std::size_t>(g)] ||
+             split_[static_cast<std::size_t>(gsimp_[group_begin_[g]])];
+    };
+    for (int g = 0; g < num_groups; ++g) {
+      // (pairs are found from the side of the group with more than d vertices: two adjacent
+      // simplices share d - 1)
+      if (gvbegin_[g + 1] - gvbegin_[g] <= d || blocked(g)) continue;
+      over_.clear();
+      for (int t = group_begin_[g]; t < group_begin_[g + 1]; ++t) {
+        const int* nb = engine_.fnbrs(simp_[gsimp_[t]]);
+        for (int k = 0; k < d; ++k) {
+          const int h = group_[loc_[nb[k]]];
+          if (h == g || gmark_[h] == g) continue;
+          gmark_[h] = g;
+          if (blocked(h)) continue;
+          // their common extreme vertices (sorted lists; d - 1 of them on a proper ridge)
+          span_idx_.clear();
+          const int* i = gv_.data() + gvbegin_[g];
+          const int* ie = gv_.data() + gvbegin_[g + 1];
+          const int* j = gv_.data() + gvbegin_[h];
+          const int* je = gv_.data() + gvbegin_[h + 1];
+          while (i != ie && j != je) {
+            if (*i < *j) {
+              ++i;
+            } else if (*j < *i) {
+              ++j;
+            } else {
+              if (!redundant_[*i]) span_idx_.push_back(*i);
+              ++i;
+              ++j;
+            }
+          }
+          const int m = static_cast<int>(span_idx_.size());
+          if (m >= d && points_span(span_idx_.data(), m, d - 1, tol)) over_.push_back(h);
+        }
+      }
+      if (over_.empty()) continue;
+      // Greedily, each overlapping neighbour joins if the union still fits one plane.
+      cand_.clear();
+      LD nrm[detail::kHullMaxDim];
+      LD mid = 0;
+      bool any = false;
+      const int rg = find(gsimp_[group_begin_[g]]);
+      for (const int h : over_) {
+        if (std::find(cand_.begin(), cand_.end(), h) != cand_.end()) continue;
+        // a pair that did not fit in an earlier pass is not tried again (the fits are the
+        // cost of this step on noisy input; repeated, they doubled the 5-D noisy hull's time)
+        const std::pair<int, int> key(rg, find(gsimp_[group_begin_[h]]));
+        if (std::binary_search(tried_.begin(), tried_.end(), key)) continue;
+        const std::size_t kept = cand_.size();
+        cand_.push_back(h);
+        LD n1[detail::kHullMaxDim];
+        LD m1 = 0;
+        if (fit_union(g, d, tol, n1, &m1)) {
+          any = true;
+          std::copy(n1, n1 + d, nrm);
+          mid = m1;
+        } else {
+          cand_.resize(kept);
+          failed_.push_back(key);
+        }
+      }
+      if (!any) continue;
+      const int root = find(gsimp_[group_begin_[g]]);
+      for (const int h : cand_) {
+        const int rh = find(gsimp_[group_begin_[h]]);
+        if (rh != root) parent_[rh] = root;
+        joined_[static_cast<std::size_t>(h)] = 1;
+      }
+      joined_[static_cast<std::size_t>(g)] = 1;
+      fitn_.resize(simp_.size() * static_cast<std::size_t>(d));
+      fito_.resize(simp_.size());
+      fit_[static_cast<std::size_t>(root)] = 1;
+      for (int i = 0; i < d; ++i) fitn_[static_cast<std::size_t>(root) * d + i] = nrm[i];
+      fito_[static_cast<std::size_t>(root)] = mid;
+      merged = true;
+    }
+    tried_.insert(tried_.end(), failed_.begin(), failed_.end());
+    std::sort(tried_.begin(), tried_.end());
+    return merged;
+  }
+
+  /// merge_overlapping(): fits one plane to group g and the groups cand_ (their vertices go
+  /// to span_idx_) and lets the adjacent groups coplanar with it join (cand_ grows), up to
+  /// four rounds. True if the result holds every vertex within 0.75 tol of the plane
+  /// nrmᵀx = *mid and no input point more than tol above it, and borders no coplanar group.
+  bool fit_union(int g, int d, Real tol, long double* nrm, long double* mid) {
+    using LD = long double;
+    // One plane for g and its overlapping neighbours. Adjacent groups coplanar with it
+    // (within tol/2 either way) join too, and the plane is fitted again, so that the joined
+    // group stays distinct from every group it borders.
+    for (int round = 0; round < 4; ++round) {
+      span_idx_.assign(gv_.begin() + gvbegin_[g], gv_.begin() + gvbegin_[g + 1]);
+      for (const int h : cand_)
+        span_idx_.insert(span_idx_.end(), gv_.begin() + gvbegin_[h], gv_.begin() + gvbegin_[h + 1]);
+      std::sort(span_idx_.begin(), span_idx_.end());
+      span_idx_.erase(std::unique(span_idx_.begin(), span_idx_.end()), span_idx_.end());
+      const int m = static_cast<int>(span_idx_.size());
+      int sub[detail::kHullMaxDim] = {};
+      select_subset(span_idx_.data(), m, d, sub);
+      accurate_normal(sub, d, nrm);
+      LD lo = 0, hi = 0;
+      long_double_spread(span_idx_.data(), m, d, nrm, &lo, &hi);
+      if (hi - lo > static_cast<LD>(tol) / 4) {
+        least_squares_normal(span_idx_.data(), m, d, nrm);
+        long_double_spread(span_idx_.data(), m, d, nrm, &lo, &hi);
+      }
+      // within 1.5 tol of each other: within 0.75 tol of the middle plane, which the group
+      // takes (the margin absorbs the rounding of the Scalar output)
+      if (!(hi - lo <= 1.5L * static_cast<LD>(tol))) return false;
+      const Real* c = engine_.interior();
+      LD side = 0;
+      for (int i = 0; i < d; ++i) side += nrm[i] * static_cast<LD>(c[i]);
+      if (side > 0.5L * (lo + hi)) {
+        for (int i = 0; i < d; ++i) nrm[i] = -nrm[i];
+        const LD t = lo;
+        lo = -hi;
+        hi = -t;
+      }
+      *mid = 0.5L * (lo + hi);
+      if (!plane_holds_points(nrm, *mid, d, tol)) return false;
+      const int added = join_coplanar_neighbours(g, nrm, *mid, d, tol);
+      if (added < 0) return false;
+      if (added == 0) return true;
+    }
+    return false;
+  }
+
+  /// merge_overlapping(): appends to cand_ the groups adjacent to g or to cand_ that are not
+  /// distinct from the union (vertices span_idx_) on the plane nrmᵀx = off: one of them has
+  /// no vertex more than tol/2 below the other's plane. Returns how many were appended, or -1
+  /// if such a group cannot join (split, or joined elsewhere in this pass).
+  int join_coplanar_neighbours(int g, const long double* nrm, long double off, int d, Real tol) {
+    using LD = long double;
+    const LD half = static_cast<LD>(tol) / 2;
+    const std::size_t before = cand_.size();
+    // each group once per call: the union's members and the neighbours seen get the stamp
+    if (nmark_.size() < static_cast<std::size_t>(num_groups_)) nmark_.assign(num_groups_, 0);
+    if (++stamp_ == 0) {
+      std::fill(nmark_.begin(), nmark_.end(), 0);
+      stamp_ = 1;
+    }
+    nmark_[g] = stamp_;
+    for (std::size_t u = 0; u < before; ++u) nmark_[cand_[u]] = stamp_;
+    for (std::size_t u = 0; u <= before; ++u) {
+      const int grp = u == before ? g : cand_[u];
+      for (int t = group_begin_[grp]; t < group_begin_[grp + 1]; ++t) {
+        const int* nb = engine_.fnbrs(simp_[gsimp_[t]]);
+        for (int k = 0; k < d; ++k) {
+          const int h = group_[loc_[nb[k]]];
+          if (nmark_[h] == stamp_) continue;
+          nmark_[h] = stamp_;
+          // distinct if some vertex of h lies more than tol/2 under the union's plane and
+          // some vertex of the union more than tol/2 under h's plane
+          bool deep_h = false;
+          for (int q = gvbegin_[h]; q < gvbegin_[h + 1] && !deep_h; ++q) {
+            const Real* x = engine_.point(gv_[q]);
+            LD e = -off;
+            for (int i = 0; i < d; ++i) e += nrm[i] * static_cast<LD>(x[i]);
+            deep_h = -e > half;
+          }
+          bool deep_u = false;
+          const LD* nh = gnormal_.data() + static_cast<std::size_t>(h) * d;
+          const LD oh = goffset_[static_cast<std::size_t>(h)];
+          for (std::size_t q = 0; q < span_idx_.size() && deep_h && !deep_u; ++q) {
+            const Real* x = engine_.point(span_idx_[q]);
+            LD e = -oh;
+            for (int i = 0; i < d; ++i) e += nh[i] * static_cast<LD>(x[i]);
+            deep_u = -e > half;
+          }
+          if (deep_h && deep_u) continue;
+          if (joined_[static_cast<std::size_t>(h)] ||
+              split_[static_cast<std::size_t>(gsimp_[group_begin_[h]])])
+            return -1;
+          cand_.push_back(h);
+        }
+      }
+    }
+    return static_cast<int>(cand_.size() - before);
   }
 
   /// Step 6: joins adjacent groups whose planes (gnormal_, goffset_) are equal bit for bit;
@@ -1397,9 +1619,19 @@ class QuickhullWorkspace {
   std::vector<Real> span_edges_;       // points_span: edge vectors
   std::vector<char> span_used_;        // points_span: edges taken
   std::vector<int> span_idx_;          // step 6b: a group's extreme vertices
-  std::vector<Real> sdet_;             // oriented_volume: signed cone of each simplex
-  std::vector<signed char> osign_;     // oriented_volume: orientation of each simplex
-  std::vector<int> rank_;              // oriented_volume: per simplex, its slots' sorted ranks
+  std::vector<int> cand_;              // merge_overlapping: the groups joining a group
+  std::vector<std::pair<int, int>> tried_, failed_;  // merge_overlapping: root pairs that
+                                                     // did not fit (all passes, this pass)
+  std::vector<unsigned> nmark_;  // join_coplanar_neighbours: per group, the stamp of its visit
+  unsigned stamp_ = 0;
+  int num_groups_ = 0;                    // groups of the current pass (merge_overlapping)
+  std::vector<int> over_;                 // merge_overlapping: a group's overlapping neighbours
+  std::vector<unsigned char> joined_;     // merge_overlapping: per group, joined in this pass
+  std::vector<unsigned char> fit_;        // per root simplex: its group takes fitn_/fito_
+  std::vector<long double> fitn_, fito_;  // merge_overlapping: fitted plane per root
+  std::vector<Real> sdet_;                // oriented_volume: signed cone of each simplex
+  std::vector<signed char> osign_;        // oriented_volume: orientation of each simplex
+  std::vector<int> rank_;                 // oriented_volume: per simplex, its slots' sorted ranks
 };
 
 // Out of the class body on purpose (see QualityEvaluator in quality/ferrari_canny.hpp): an

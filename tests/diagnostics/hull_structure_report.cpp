@@ -1,0 +1,122 @@
+// Counts the hull checker's errors over fixed families of hard inputs, for work on the merged
+// facet structure (docs/known_hull_bugs.md, docs/quickhull.md step 7). Not a test: it asserts
+// nothing and prints counts. Built only with -DGRASPKIT_BUILD_DIAGNOSTICS=ON:
+//   build/<dir>/tests/hull_structure_report [noisy|float|b7|all]
+//  - noisy: near_coplanar_points (cube surfaces, noise 1e-13 ≈ 3 tol) in 4-D–6-D;
+//  - float: quickhull<float, 6> of six seeded random grasp streams (25 grasps each);
+//  - b7:    quickhull<double, 6> of float-rounded grasps, seeds 8128–8133 (40 each).
+// Errors are counted by kind (ridge in 0 / 2 neighbours, coplanar neighbours, ...).
+
+#include <cstdio>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "graspkit/geometry/quickhull.hpp"
+#include "support/hull_checker.hpp"
+#include "support/point_sets.hpp"
+#include "support/quickhull_diff.hpp"
+
+namespace {
+
+using graspkit::HullStatus;
+using graspkit::test::HullCheckOptions;
+
+std::map<std::string, int> g_kinds;
+
+std::string kind_of(const std::string& line) {
+  if (line.find("in 2 neighbours") != std::string::npos) return "ridge in 2 neighbours";
+  if (line.find("in 0 neighbours") != std::string::npos) return "ridge in 0 neighbours";
+  if (line.find("shared ridges") != std::string::npos) return "vertex on too few shared ridges";
+  if (line.find("shares no ridge") != std::string::npos) return "neighbour shares no ridge";
+  if (line.find("does not share a ridge") != std::string::npos) return "neighbour shares no flat";
+  if (line.find("coplanar") != std::string::npos) return "coplanar neighbours";
+  if (line.find("same hyperplane") != std::string::npos) return "same hyperplane";
+  return "other";
+}
+
+/// Checker errors of one hull (0 if it passes), tallied by kind.
+template <typename Hull>
+int count_errors(const Eigen::MatrixXd& points, const Hull& hull) {
+  HullCheckOptions o = graspkit::test::checker_options_for(points, hull);
+  o.max_messages = 1 << 30;
+  const auto r = graspkit::test::check_hull_object(points, hull, o);
+  if (r) return 0;
+  std::istringstream in(r.message());
+  std::string line;
+  int count = 0;
+  while (std::getline(in, line)) {
+    if (line.rfind("  - ", 0) != 0) continue;
+    ++count;
+    ++g_kinds[kind_of(line)];
+  }
+  return count;
+}
+
+void report(const char* family, int sets, int failing, long errors) {
+  std::printf("%s: %d of %d sets fail the checker, %ld errors\n", family, failing, sets, errors);
+  for (const auto& [k, v] : g_kinds) std::printf("    %s: %d\n", k.c_str(), v);
+  g_kinds.clear();
+}
+
+void noisy() {
+  struct Case {
+    int dim, n;
+    unsigned seed;
+  };
+  int failing = 0;
+  long errors = 0;
+  for (const Case c :
+       {Case{4, 200, 1}, Case{4, 1000, 3}, Case{5, 100, 1}, Case{5, 300, 3}, Case{6, 120, 3}}) {
+    std::mt19937 rng(c.seed);
+    const Eigen::MatrixXd p = graspkit::test::near_coplanar_points(c.dim, c.n, rng, 1e-13);
+    const auto hull = graspkit::quickhull<double, Eigen::Dynamic>(p);
+    const int e = count_errors(p, hull);
+    std::printf("  %d-D, %d points: %d facets, %d errors\n", c.dim, c.n, hull.num_facets(), e);
+    failing += e > 0;
+    errors += e;
+  }
+  report("noisy cube surfaces", 5, failing, errors);
+}
+
+/// Grasps 0..count-1 of the random_grasp() streams seeded seed0..seed0+5: quickhull<float, 6>
+/// of the float wrenches (`in_float`) or quickhull<double, 6> of the float-rounded ones.
+void grasp_family(const char* family, unsigned seed0, int count, bool in_float) {
+  int sets = 0, failing = 0;
+  long errors = 0;
+  for (unsigned seed = seed0; seed < seed0 + 6; ++seed) {
+    std::mt19937 rng{seed};
+    for (int i = 0; i < count; ++i) {
+      const auto g = graspkit::test::random_grasp(rng);
+      const Eigen::Matrix<float, 6, Eigen::Dynamic> wf = g.wrenches.cast<float>();
+      const Eigen::Matrix<double, 6, Eigen::Dynamic> wd = wf.cast<double>();
+      int e = -1;
+      if (in_float) {
+        const auto hull = graspkit::quickhull<float, 6>(wf);
+        if (hull.status() == HullStatus::kOk) e = count_errors(wd, hull);
+      } else {
+        const auto hull = graspkit::quickhull<double, 6>(wd);
+        if (hull.status() == HullStatus::kOk) e = count_errors(wd, hull);
+      }
+      if (e < 0) continue;  // lower-dimensional within the tolerance
+      ++sets;
+      if (e > 0 && in_float)
+        std::printf("  seed %u #%d (%s): %d errors\n", seed, i, g.description.c_str(), e);
+      failing += e > 0;
+      errors += e;
+    }
+  }
+  report(family, sets, failing, errors);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string what = argc > 1 ? argv[1] : "all";
+  if (what == "noisy" || what == "all") noisy();
+  if (what == "float" || what == "all") grasp_family("float grasp hulls", 8129, 25, true);
+  if (what == "b7" || what == "all")
+    grasp_family("double hulls of float-rounded grasps (B7)", 8128, 40, false);
+  return 0;
+}
