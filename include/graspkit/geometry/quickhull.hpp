@@ -476,7 +476,7 @@ class QuickhullWorkspace {
         // the seed plane of a tolerance-based group (d >= 4), kept with its offset
         const bool seed_plane_kept = seeded && !exact;
         // a group joined across overlapping groups (step 6): the plane fitted to all of them
-        const bool fitted = seeded && fit_[static_cast<std::size_t>(seed)];
+        const bool fitted = fit_[static_cast<std::size_t>(seed)];
         if (fitted) {
           const LD* nf = fitn_.data() + static_cast<std::size_t>(seed) * d;
           for (int i = 0; i < d; ++i) nrm[i] = nf[i];
@@ -730,18 +730,13 @@ class QuickhullWorkspace {
     using LD = long double;
     bool merged = false;
     failed_.clear();
-    num_groups_ = num_groups;
     const std::size_t ng = static_cast<std::size_t>(num_groups);
     gmark_.assign(ng, -1);
     joined_.assign(ng, 0);
-    const auto blocked = [&](int g) {
-      return joined_[static_cast<std::size_t>(g)] ||
-             split_[static_cast<std::size_t>(gsimp_[group_begin_[g]])];
-    };
     for (int g = 0; g < num_groups; ++g) {
       // (pairs are found from the side of the group with more than d vertices: two adjacent
       // simplices share d - 1)
-      if (gvbegin_[g + 1] - gvbegin_[g] <= d || blocked(g)) continue;
+      if (gvbegin_[g + 1] - gvbegin_[g] <= d || cannot_join(g)) continue;
       over_.clear();
       for (int t = group_begin_[g]; t < group_begin_[g + 1]; ++t) {
         const int* nb = engine_.fnbrs(simp_[gsimp_[t]]);
@@ -749,7 +744,7 @@ class QuickhullWorkspace {
           const int h = group_[loc_[nb[k]]];
           if (h == g || gmark_[h] == g) continue;
           gmark_[h] = g;
-          if (blocked(h)) continue;
+          if (cannot_join(h)) continue;
           // their common extreme vertices (sorted lists; d - 1 of them on a proper ridge)
           span_idx_.clear();
           const int* i = gv_.data() + gvbegin_[g];
@@ -777,12 +772,12 @@ class QuickhullWorkspace {
       LD nrm[detail::kHullMaxDim];
       LD mid = 0;
       bool any = false;
-      const int rg = find(gsimp_[group_begin_[g]]);
+      const int root = find(gsimp_[group_begin_[g]]);
       for (const int h : over_) {
         if (std::find(cand_.begin(), cand_.end(), h) != cand_.end()) continue;
         // a pair that did not fit in an earlier pass is not tried again (the fits are the
         // cost of this step on noisy input; repeated, they doubled the 5-D noisy hull's time)
-        const std::pair<int, int> key(rg, find(gsimp_[group_begin_[h]]));
+        const std::pair<int, int> key(root, find(gsimp_[group_begin_[h]]));
         if (std::binary_search(tried_.begin(), tried_.end(), key)) continue;
         const std::size_t kept = cand_.size();
         cand_.push_back(h);
@@ -798,7 +793,6 @@ class QuickhullWorkspace {
         }
       }
       if (!any) continue;
-      const int root = find(gsimp_[group_begin_[g]]);
       for (const int h : cand_) {
         const int rh = find(gsimp_[group_begin_[h]]);
         if (rh != root) parent_[rh] = root;
@@ -815,6 +809,12 @@ class QuickhullWorkspace {
     tried_.insert(tried_.end(), failed_.begin(), failed_.end());
     std::sort(tried_.begin(), tried_.end());
     return merged;
+  }
+
+  /// merge_overlapping(): group g was joined to another in this pass, or is a split simplex.
+  bool cannot_join(int g) const {
+    return joined_[static_cast<std::size_t>(g)] ||
+           split_[static_cast<std::size_t>(gsimp_[group_begin_[g]])];
   }
 
   /// merge_overlapping(): fits one plane to group g and the groups cand_ (their vertices go
@@ -872,7 +872,8 @@ class QuickhullWorkspace {
     const LD half = static_cast<LD>(tol) / 2;
     const std::size_t before = cand_.size();
     // each group once per call: the union's members and the neighbours seen get the stamp
-    if (nmark_.size() < static_cast<std::size_t>(num_groups_)) nmark_.assign(num_groups_, 0);
+    const std::size_t num_groups = group_begin_.size() - 1;
+    if (nmark_.size() < num_groups) nmark_.assign(num_groups, 0);
     if (++stamp_ == 0) {
       std::fill(nmark_.begin(), nmark_.end(), 0);
       stamp_ = 1;
@@ -906,9 +907,7 @@ class QuickhullWorkspace {
             deep_u = -e > half;
           }
           if (deep_h && deep_u) continue;
-          if (joined_[static_cast<std::size_t>(h)] ||
-              split_[static_cast<std::size_t>(gsimp_[group_begin_[h]])])
-            return -1;
+          if (cannot_join(h)) return -1;
           cand_.push_back(h);
         }
       }
@@ -1624,7 +1623,6 @@ class QuickhullWorkspace {
                                                      // did not fit (all passes, this pass)
   std::vector<unsigned> nmark_;  // join_coplanar_neighbours: per group, the stamp of its visit
   unsigned stamp_ = 0;
-  int num_groups_ = 0;                    // groups of the current pass (merge_overlapping)
   std::vector<int> over_;                 // merge_overlapping: a group's overlapping neighbours
   std::vector<unsigned char> joined_;     // merge_overlapping: per group, joined in this pass
   std::vector<unsigned char> fit_;        // per root simplex: its group takes fitn_/fito_
