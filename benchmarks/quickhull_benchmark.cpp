@@ -26,6 +26,7 @@
 #include "graspkit/geometry/quickhull.hpp"
 #include "graspkit/quality/ferrari_canny.hpp"
 #include "graspkit/quality/force_closure.hpp"
+#include "graspkit/quality/quality_workspace.hpp"
 #include "support/obj_vertices.hpp"
 #include "support/point_sets.hpp"
 #include "support/qhull_oracle.hpp"
@@ -119,6 +120,26 @@ void Eps_GraspkitIsForceClosure(benchmark::State& state) {
   }
 }
 
+// The same two calls through a QualityWorkspace kept across iterations, as a planner's inner
+// loop would: no per-call set-up and, once warmed up, no heap (docs/quality.md).
+template <typename Call>
+void eps_with_workspace(benchmark::State& state, Call call) {
+  const Case& c = wrench_case(state);
+  graspkit::QualityWorkspace<> ws;
+  for (auto _ : state) {
+    auto r = call(ws, c.w);
+    benchmark::DoNotOptimize(r);
+  }
+}
+
+void Eps_GraspkitWorkspaceFerrariCanny(benchmark::State& state) {
+  eps_with_workspace(state, [](auto& ws, const auto& w) { return ws.ferrari_canny(w); });
+}
+
+void Eps_GraspkitWorkspaceIsForceClosure(benchmark::State& state) {
+  eps_with_workspace(state, [](auto& ws, const auto& w) { return ws.is_force_closure(w); });
+}
+
 void Eps_GraspkitOriginQuery(benchmark::State& state) {
   const Case& c = wrench_case(state);
   graspkit::OriginQueryWorkspace<double, 6> ws;
@@ -160,6 +181,8 @@ BENCHMARK(Eps_GraspkitOriginQuery)->Apply(wrench_args);
 BENCHMARK(Eps_GraspkitOriginQueryVerdict)->Apply(wrench_args);
 BENCHMARK(Eps_GraspkitFerrariCanny)->Apply(wrench_args);
 BENCHMARK(Eps_GraspkitIsForceClosure)->Apply(wrench_args);
+BENCHMARK(Eps_GraspkitWorkspaceFerrariCanny)->Apply(wrench_args);
+BENCHMARK(Eps_GraspkitWorkspaceIsForceClosure)->Apply(wrench_args);
 
 // --- 3-D hulls ---------------------------------------------------------------------------------
 

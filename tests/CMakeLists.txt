@@ -66,6 +66,16 @@ foreach(src ${GRASPKIT_TEST_SOURCES})
   endif()
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  if(name MATCHES "_alloc_test$")
+    # Heap-use tests replace the global operator new and compile Eigen with its run-time heap
+    # check, before any other include: no precompiled header, no shared template instances
+    # (which were compiled without the check), no test support library.
+    target_link_libraries(${name} PRIVATE graspkit::graspkit GTest::gtest GTest::gtest_main)
+    graspkit_own_target_flags(${name})
+    graspkit_test_opt_level(${name})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    continue()
+  endif()
   target_link_libraries(${name} PRIVATE graspkit::graspkit graspkit::parallel graspkit_test_support
                         GTest::gtest GTest::gmock GTest::gtest_main Qhull::qhull_r)
   if(TARGET graspkit::io)

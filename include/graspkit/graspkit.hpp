@@ -32,4 +32,5 @@
 #include "graspkit/quality/gws_volume.hpp"
 #include "graspkit/quality/min_norm_point.hpp"
 #include "graspkit/quality/quality_options.hpp"
+#include "graspkit/quality/quality_workspace.hpp"
 #include "graspkit/quality/two_contact.hpp"

@@ -164,9 +164,12 @@ class ConvexHull {
   std::shared_ptr<SubspaceHull> subspace_;
 };
 
-/// Reusable Quickhull state: repeated compute() calls reuse every internal buffer (no heap
-/// traffic once the buffers have grown, except when the facet count changes the size of the
-/// two Eigen output arrays). Not thread-safe; use one workspace per thread.
+/// Reusable Quickhull state: repeated compute() calls reuse every internal buffer and the
+/// hull's per-facet lists. Once they have grown to the largest input, compute() calls no
+/// operator new, and Eigen allocates only the normals and offsets arrays when the facet count
+/// differs from the previous hull's (plus a few small arrays, independent of N, when the input
+/// switches between full-dimensional and flat; docs/quickhull.md). Not thread-safe; use one
+/// workspace per thread.
 template <typename Scalar, int Dim>
 class QuickhullWorkspace {
  public:
@@ -231,11 +234,15 @@ class QuickhullWorkspace {
     hull_.dim_ = d;
     hull_.rank_ = rank;
     hull_.num_simplices_ = 0;
-    hull_.normals_.resize(d, 0);
-    hull_.offsets_.resize(0);
+    // A kOk hull gets its facets from extract() or run_1d(), which resize these only to a new
+    // facet count; so a warmed-up workspace does not allocate for them.
+    if (status != HullStatus::kOk) {
+      hull_.normals_.resize(d, 0);
+      hull_.offsets_.resize(0);
+      resize_lists(hull_.facet_vertices_, 0, spare_vertex_lists_);
+      resize_lists(hull_.facet_neighbors_, 0, spare_neighbor_lists_);
+    }
     hull_.vertices_.clear();
-    hull_.facet_vertices_.clear();
-    hull_.facet_neighbors_.clear();
     hull_.volume_ = 0;
     hull_.tol_ = static_cast<Scalar>(tol);
     hull_.origin_.setZero(d);
@@ -244,7 +251,43 @@ class QuickhullWorkspace {
     } else {
       hull_.basis_.resize(d, std::max(rank, 0));
     }
-    if (status == HullStatus::kOk || status == HullStatus::kEmpty) hull_.subspace_.reset();
+    if (status == HullStatus::kOk || status == HullStatus::kEmpty) release_subspace();
+  }
+
+  /// Drops the hull's subspace hull, keeping it for reuse when nobody else holds it.
+  void release_subspace() {
+    if (hull_.subspace_ && hull_.subspace_.use_count() == 1) spare_subspace_ = hull_.subspace_;
+    hull_.subspace_.reset();
+  }
+
+  /// Resizes a per-facet list of index lists to `n` without freeing: lists beyond `n` go to
+  /// a pool of the workspace with their capacity, and new ones come from it, so a warmed-up
+  /// workspace fills its hull's facet_vertices() and facet_neighbors() without allocating.
+  /// The pool is last in, first out, so list i gets its own buffer back (one pool per list of
+  /// lists).
+  static void resize_lists(std::vector<std::vector<int>>& lists, std::size_t n,
+                           std::vector<std::vector<int>>& pool) {
+    while (lists.size() > n) {
+      pool.push_back(std::move(lists.back()));
+      lists.pop_back();
+    }
+    while (lists.size() < n) {
+      if (pool.empty()) {
+        lists.emplace_back();
+      } else {
+        lists.push_back(std::move(pool.back()));
+        pool.pop_back();
+      }
+      lists.back().clear();
+    }
+  }
+
+  /// dst = src for two index-list lists, reusing dst's (and the pool's) capacity.
+  static void assign_lists(std::vector<std::vector<int>>& dst,
+                           const std::vector<std::vector<int>>& src,
+                           std::vector<std::vector<int>>& pool) {
+    resize_lists(dst, src.size(), pool);
+    for (std::size_t i = 0; i < src.size(); ++i) dst[i].assign(src[i].begin(), src[i].end());
   }
 
   /// Support check of the result, O(n·d): along each of the 2d coordinate directions the hull
@@ -345,10 +388,10 @@ class QuickhullWorkspace {
     hull_.offsets_.resize(2);
     hull_.offsets_(0) = static_cast<Scalar>(xhi);
     hull_.offsets_(1) = static_cast<Scalar>(-xlo);
-    hull_.facet_vertices_.resize(2);
+    resize_lists(hull_.facet_vertices_, 2, spare_vertex_lists_);
     hull_.facet_vertices_[0].assign(1, hi);
     hull_.facet_vertices_[1].assign(1, lo);
-    hull_.facet_neighbors_.resize(2);
+    resize_lists(hull_.facet_neighbors_, 2, spare_neighbor_lists_);
     hull_.facet_neighbors_[0].assign(1, 1);
     hull_.facet_neighbors_[1].assign(1, 0);
     hull_.vertices_ = {std::min(lo, hi), std::max(lo, hi)};
@@ -646,8 +689,9 @@ class QuickhullWorkspace {
     // 7. output
     hull_.normals_.resize(d, num_groups);
     hull_.offsets_.resize(num_groups);
-    hull_.facet_vertices_.resize(static_cast<std::size_t>(num_groups));
-    hull_.facet_neighbors_.resize(static_cast<std::size_t>(num_groups));
+    resize_lists(hull_.facet_vertices_, static_cast<std::size_t>(num_groups), spare_vertex_lists_);
+    resize_lists(hull_.facet_neighbors_, static_cast<std::size_t>(num_groups),
+                 spare_neighbor_lists_);
     gmark_.assign(static_cast<std::size_t>(num_groups), -1);
     for (int g = 0; g < num_groups; ++g) {
       for (int i = 0; i < d; ++i)
@@ -1597,10 +1641,32 @@ class QuickhullWorkspace {
     return r == d;
   }
 
+  /// dst = src, reusing dst's buffers (the subspace hull of a lower-dimensional input).
+  void copy_hull(const ConvexHull<Scalar, Eigen::Dynamic>& src,
+                 ConvexHull<Scalar, Eigen::Dynamic>& dst) {
+    dst.status_ = src.status_;
+    dst.dim_ = src.dim_;
+    dst.rank_ = src.rank_;
+    dst.num_simplices_ = src.num_simplices_;
+    dst.normals_ = src.normals_;
+    dst.offsets_ = src.offsets_;
+    dst.vertices_ = src.vertices_;
+    assign_lists(dst.facet_vertices_, src.facet_vertices_, spare_sub_lists_[0]);
+    assign_lists(dst.facet_neighbors_, src.facet_neighbors_, spare_sub_lists_[1]);
+    dst.volume_ = src.volume_;
+    dst.tol_ = src.tol_;
+    dst.basis_ = src.basis_;
+    dst.origin_ = src.origin_;
+    dst.subspace_ = src.subspace_;
+  }
+
   Engine engine_;
   Hull hull_;
   int skipped_ = 0;
   std::unique_ptr<QuickhullWorkspace<Scalar, Eigen::Dynamic>> sub_;
+  // list pools of resize_lists(), one per list of lists so that each list gets its own back
+  std::vector<std::vector<int>> spare_vertex_lists_, spare_neighbor_lists_, spare_sub_lists_[2];
+  std::shared_ptr<ConvexHull<Scalar, Eigen::Dynamic>> spare_subspace_;  // see release_subspace()
   std::vector<int> loc_, simp_, parent_, group_, group_begin_, gv_, gvbegin_, gsimp_, cursor_,
       vmark_, vbegin_, incid_, gmark_;
   std::vector<long double> gnormal_, goffset_;
@@ -1712,7 +1778,7 @@ void QuickhullWorkspace<Scalar, Dim>::run(const QuickhullOptions<Scalar>& option
   for (int k = 0; k < rank; ++k)
     for (int i = 0; i < d; ++i) hull_.basis_(i, k) = static_cast<Scalar>(basis[k * d + i]);
   if (rank == 0 || !options.compute_subspace_hull) {
-    hull_.subspace_.reset();
+    release_subspace();
     if (rank == 0) {
       hull_.vertices_.push_back(piv[0]);
     } else {
@@ -1736,9 +1802,11 @@ void QuickhullWorkspace<Scalar, Dim>::run(const QuickhullOptions<Scalar>& option
   }
   sub_->run(options, tol);
   skipped_ = sub_->skipped_;
+  if (hull_.subspace_ && hull_.subspace_.use_count() > 1) hull_.subspace_.reset();
+  if (!hull_.subspace_) hull_.subspace_ = std::move(spare_subspace_);
   if (!hull_.subspace_ || hull_.subspace_.use_count() > 1)
     hull_.subspace_ = std::make_shared<ConvexHull<Scalar, Eigen::Dynamic>>();
-  *hull_.subspace_ = sub_->hull_;
+  copy_hull(sub_->hull_, *hull_.subspace_);
   hull_.vertices_ = sub_->hull_.vertices_;
 }
 

@@ -93,23 +93,37 @@ void check_quality_options(const QualityOptions<Scalar>& o, const char* fn) {
 }
 
 /// Rank of the affine hull of the columns of W: the number of singular values of the centred
-/// matrix above `tol` (Householder QR of the N × d transpose, then SVD of the d × d factor).
-template <int Dim>
-int affine_rank(const Eigen::Matrix<double, Dim, Eigen::Dynamic>& W, double tol) {
+/// matrix above `tol`. A d × d factor R with RᵀR = AᵀA for the N × d centred transpose A comes
+/// from Householder QRs of [R; next ≤ d rows of A] (a blocked QR, as stable as one QR of A),
+/// then the SVD of R. Every QR is of a tall matrix, and all storage has a fixed capacity
+/// (d ≤ kQualityMaxDim): no heap.
+template <typename Derived>
+int affine_rank(const Eigen::MatrixBase<Derived>& W, double tol) {
+  constexpr int Dim = Derived::RowsAtCompileTime;
+  constexpr int kMax = Dim == Eigen::Dynamic ? kQualityMaxDim : Dim;
   const Eigen::Index d = W.rows();
   const Eigen::Index n = W.cols();
   if (n <= 1) return n == 1 ? 0 : -1;
-  const Eigen::Matrix<double, Dim, 1> c = W.rowwise().mean();
-  Eigen::Matrix<double, Eigen::Dynamic, Dim> A = (W.colwise() - c).transpose();
-  Eigen::Matrix<double, Dim, Dim> R(d, d);
+  const Eigen::Matrix<double, Dim, 1, 0, kMax, 1> c = W.rowwise().mean();
+  using Block = Eigen::Matrix<double, Eigen::Dynamic, Dim, 0, 2 * kMax, kMax>;
+  Eigen::Matrix<double, Dim, Dim, 0, kMax, kMax> R(d, d);
   R.setZero();
-  if (n >= d) {
-    Eigen::HouseholderQR<Eigen::Matrix<double, Eigen::Dynamic, Dim>> qr(A);
-    R = qr.matrixQR().topRows(d).template triangularView<Eigen::Upper>();
-  } else {
-    R.topRows(n) = A;
+  Eigen::Index r = 0;  // rows of R filled so far (≤ d)
+  for (Eigen::Index j0 = 0; j0 < n; j0 += d) {
+    const Eigen::Index k = std::min<Eigen::Index>(d, n - j0);
+    Block B(r + k, d);
+    B.topRows(r) = R.topRows(r);
+    for (Eigen::Index i = 0; i < k; ++i) B.row(r + i) = (W.col(j0 + i) - c).transpose();
+    const Eigen::Index rr = std::min<Eigen::Index>(r + k, d);
+    if (r + k > d) {  // (fewer rows than d need no factor: any matrix with BᵀB will do)
+      const Eigen::HouseholderQR<Block> qr(B);
+      R.topRows(rr) = qr.matrixQR().topRows(rr).template triangularView<Eigen::Upper>();
+    } else {
+      R.topRows(rr) = B.topRows(rr);
+    }
+    r = rr;
   }
-  Eigen::JacobiSVD<Eigen::Matrix<double, Dim, Dim>> svd(R);
+  const Eigen::JacobiSVD<Eigen::Matrix<double, Dim, Dim, 0, kMax, kMax>> svd(R);
   int rank = 0;
   for (Eigen::Index i = 0; i < svd.singularValues().size(); ++i)
     if (svd.singularValues()(i) > tol) ++rank;
@@ -129,6 +143,7 @@ template <int Dim>
 class QualityEvaluator {
  public:
   using Mat = Eigen::Matrix<double, Dim, Eigen::Dynamic>;
+  using MatMap = Eigen::Map<const Mat>;
 
   QualityEvaluator();
   ~QualityEvaluator();
@@ -137,17 +152,37 @@ class QualityEvaluator {
   QualityEvaluator& operator=(const QualityEvaluator&) = default;
   QualityEvaluator& operator=(QualityEvaluator&&) = default;
 
-  /// Classifies the origin against conv(W) and measures ε (see ferrari_canny).
-  FerrariCannyResult<double> evaluate(const Mat& W, double relative_tolerance,
+  /// Copies W (float or double, any expression) into the evaluator's double buffer, which
+  /// keeps its capacity between calls; the map is valid until the next load().
+  template <typename Derived>
+  MatMap load(const Eigen::MatrixBase<Derived>& W) {
+    const Eigen::Index d = W.rows();
+    const Eigen::Index n = W.cols();
+    buffer_.resize(static_cast<std::size_t>(d * n));
+    Eigen::Map<Mat>(buffer_.data(), d, n) = W.template cast<double>();
+    return MatMap(buffer_.data(), d, n);
+  }
+
+  /// Classifies the origin against conv(W) and measures ε (see ferrari_canny). Once the
+  /// evaluator's buffers have grown, it allocates only when it builds the full hull (the two
+  /// output arrays of a new facet count, docs/quickhull.md).
+  FerrariCannyResult<double> evaluate(const MatMap& W, double relative_tolerance,
                                       QualityAlgorithm algorithm, bool verdict_only);
 
  private:
-  static void set_outside_distance(const Mat& W, FerrariCannyResult<double>& r) {
-    r.distance_outside = min_norm_point(W).distance;
+  /// Wolfe's distance from the origin to conv(W) (min_norm_point with default options).
+  double outside_distance(const MatMap& W) {
+    return min_norm_core<double, Dim, kQualityMaxDim>(W, MinNormPointOptions<double>{}, min_norm_)
+        .x.norm();
+  }
+  void set_outside_distance(const MatMap& W, FerrariCannyResult<double>& r) {
+    r.distance_outside = outside_distance(W);
   }
 
   QuickhullWorkspace<double, Dim> workspace_;
   OriginQueryWorkspace<double, Dim> origin_query_;
+  MinNormScratch<double> min_norm_;
+  std::vector<double> buffer_;
 };
 
 // Out of the class body on purpose: member functions defined in the class are inline, and an
@@ -160,7 +195,8 @@ template <int Dim>
 QualityEvaluator<Dim>::~QualityEvaluator() = default;
 
 template <int Dim>
-FerrariCannyResult<double> QualityEvaluator<Dim>::evaluate(const Mat& W, double relative_tolerance,
+FerrariCannyResult<double> QualityEvaluator<Dim>::evaluate(const MatMap& W,
+                                                           double relative_tolerance,
                                                            QualityAlgorithm algorithm,
                                                            bool verdict_only) {
   FerrariCannyResult<double> r;
@@ -173,7 +209,7 @@ FerrariCannyResult<double> QualityEvaluator<Dim>::evaluate(const Mat& W, double 
   r.algorithm = full ? QualityAlgorithm::kFullHull : QualityAlgorithm::kExpansion;
   if (n <= d) {
     r.status = QualityStatus::kTooFewWrenches;
-    r.affine_rank = affine_rank<Dim>(W, tol);
+    r.affine_rank = affine_rank(W, tol);
     set_outside_distance(W, r);
     r.signed_margin = -r.distance_outside;
     return r;
@@ -211,7 +247,7 @@ FerrariCannyResult<double> QualityEvaluator<Dim>::evaluate(const Mat& W, double 
       return r;
     }
   }
-  r.affine_rank = affine_rank<Dim>(W, tol);
+  r.affine_rank = affine_rank(W, tol);
   if (r.affine_rank < d) {
     r.status = QualityStatus::kLowerDimensional;
     set_outside_distance(W, r);
@@ -220,7 +256,7 @@ FerrariCannyResult<double> QualityEvaluator<Dim>::evaluate(const Mat& W, double 
   }
   if (!full) {
     // Wolfe's minimum-norm point decides "outside" without any hull.
-    r.distance_outside = min_norm_point(W).distance;
+    r.distance_outside = outside_distance(W);
     if (r.distance_outside > tol) {
       r.status = QualityStatus::kOriginOutside;
       r.signed_margin = -r.distance_outside;
@@ -298,8 +334,8 @@ FerrariCannyResult<typename Derived::Scalar> ferrari_canny_with(
   using Scalar = typename Derived::Scalar;
   check_wrench_matrix(W, fn);
   check_quality_options(options, fn);
-  const Eigen::Matrix<double, Dim, Eigen::Dynamic> Wd = W.template cast<double>();
-  return cast_result<Scalar>(ev.evaluate(Wd, static_cast<double>(options.relative_tolerance),
+  return cast_result<Scalar>(ev.evaluate(ev.load(W),
+                                         static_cast<double>(options.relative_tolerance),
                                          options.algorithm, verdict_only));
 }
 
@@ -322,7 +358,8 @@ FerrariCannyResult<typename Derived::Scalar> ferrari_canny_with(
 /// @throws std::invalid_argument if W has no column ("W is empty").
 /// @throws std::invalid_argument if W has a NaN or infinite entry (naming it).
 /// @throws std::invalid_argument if options.relative_tolerance is negative or not finite.
-/// Thread-safe: concurrent calls share no state.
+/// Thread-safe: concurrent calls share no state. Each call builds its evaluation state anew;
+/// loops over many grasps can keep it in a QualityWorkspace (quality/quality_workspace.hpp).
 template <typename Derived>
 [[nodiscard]] FerrariCannyResult<typename Derived::Scalar> ferrari_canny(
     const Eigen::MatrixBase<Derived>& W,

@@ -25,7 +25,8 @@ namespace graspkit {
 /// @param W Dim × N primitive wrenches (one per column; the L1 GWS), Dim in 2..6, N ≥ 1.
 /// @throws std::invalid_argument if W does not have 2 to 6 rows, is empty, or has a NaN or
 ///         infinite entry; or if options.relative_tolerance is negative or not finite.
-/// Thread-safe.
+/// Thread-safe. Loops over many grasps can keep the evaluation state in a QualityWorkspace
+/// (quality/quality_workspace.hpp).
 template <typename Derived>
 [[nodiscard]] bool is_force_closure(const Eigen::MatrixBase<Derived>& W,
                                     const QualityOptions<typename Derived::Scalar>& options = {}) {

@@ -42,12 +42,20 @@ struct MinNormPointResult {
 
 namespace detail {
 
+/// Largest number of rows of a fixed-capacity Dim-vector: Dim, or MaxDim when Dim is dynamic.
+constexpr int min_norm_max_rows(int dim, int max_dim) {
+  return dim == Eigen::Dynamic ? max_dim : dim;
+}
+
 /// Affine minimum-norm point of the columns `idx` of `P`: `v` with Σv = 1 minimising ‖P_S v‖.
 /// Solved as least squares on the differences to the first point (column-pivoting QR, robust
-/// when the corral is nearly affinely dependent).
-template <typename Scalar, int Dim, typename Derived>
+/// when the corral is nearly affinely dependent). With a fixed Dim, or a dynamic one bounded by
+/// MaxDim, the QR runs in fixed-capacity storage (no heap).
+template <typename Scalar, int Dim, int MaxDim = Dim, typename Derived>
 void affine_min_norm(const Eigen::MatrixBase<Derived>& P, const std::vector<int>& idx,
                      std::vector<Scalar>& v) {
+  constexpr int kMaxRows = min_norm_max_rows(Dim, MaxDim);
+  constexpr int kMaxCols = kMaxRows == Eigen::Dynamic ? Eigen::Dynamic : kMaxRows + 1;
   const int k = static_cast<int>(idx.size());
   v.assign(static_cast<std::size_t>(k), Scalar(0));
   if (k == 1) {
@@ -55,14 +63,12 @@ void affine_min_norm(const Eigen::MatrixBase<Derived>& P, const std::vector<int>
     return;
   }
   const Eigen::Index d = P.rows();
-  Eigen::Matrix<Scalar, Dim, Eigen::Dynamic, 0, Dim,
-                (Dim == Eigen::Dynamic ? Eigen::Dynamic : Dim + 1)>
-      D(d, k - 1);
+  Eigen::Matrix<Scalar, Dim, Eigen::Dynamic, 0, kMaxRows, kMaxCols> D(d, k - 1);
   const auto p0 = P.col(idx[0]);
   for (int i = 1; i < k; ++i) D.col(i - 1) = P.col(idx[static_cast<std::size_t>(i)]) - p0;
   Eigen::ColPivHouseholderQR<decltype(D)> qr(D);
-  const Eigen::Matrix<Scalar, Dim, 1> rhs = -p0;
-  const Eigen::Matrix<Scalar, Eigen::Dynamic, 1> a = qr.solve(rhs);
+  const Eigen::Matrix<Scalar, Dim, 1, 0, kMaxRows, 1> rhs = -p0;
+  const Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, kMaxCols, 1> a = qr.solve(rhs);
   Scalar sum = 0;
   for (int i = 1; i < k; ++i) {
     v[static_cast<std::size_t>(i)] = a(i - 1);
@@ -71,30 +77,36 @@ void affine_min_norm(const Eigen::MatrixBase<Derived>& P, const std::vector<int>
   v[0] = Scalar(1) - sum;
 }
 
-/// min_norm_point() on a plain matrix: every input shape of one (Scalar, Dim) shares this
-/// function (it is not inline, so an `extern template` declaration of it keeps it out of a
-/// translation unit; see docs/performance.md, "Test suite time").
-template <typename Scalar, int Dim>
-MinNormPointResult<Scalar, Dim> min_norm_point_impl(
-    const Eigen::Matrix<Scalar, Dim, Eigen::Dynamic>& points,
-    const MinNormPointOptions<Scalar>& options) {
-  using Vec = Eigen::Matrix<Scalar, Dim, 1>;
-  static constexpr const char* kFn = "graspkit::min_norm_point";
-  detail::require(points.cols() > 0, kFn, "points is empty (0 columns)");
-  detail::require(points.rows() > 0, kFn, "points has 0 rows");
-  detail::require_finite(points, kFn, "points");
-  detail::require(options.relative_tolerance >= 0, kFn,
-                  "options.relative_tolerance must be >= 0, got ", options.relative_tolerance);
-  detail::require(options.max_iterations >= 0, kFn, "options.max_iterations must be >= 0, got ",
-                  options.max_iterations);
+/// Reusable buffers of min_norm_core(): a warmed-up scratch lets Wolfe's iteration run
+/// without heap allocation (QualityEvaluator keeps one).
+template <typename Scalar>
+struct MinNormScratch {
+  std::vector<int> S, S2;
+  std::vector<Scalar> w, v, w2, dots;
+};
 
-  const Eigen::Index d = points.rows();
-  const Eigen::Index n = points.cols();
-  const auto& P = points;
+/// Outcome of min_norm_core(): x has fixed capacity (MaxDim rows when Dim is dynamic).
+template <typename Scalar, int Dim, int MaxDim>
+struct MinNormCore {
+  Eigen::Matrix<Scalar, Dim, 1, 0, min_norm_max_rows(Dim, MaxDim), 1> x;
+  int iterations = 0;
+  bool converged = false;
+};
+
+/// Wolfe's iteration on the columns of P (validated by the caller): the nearest point, the
+/// iterations and the convergence flag; the corral (unsorted) stays in scratch.S, its weights
+/// in scratch.w. No heap allocation once the scratch has grown, when Dim is fixed or bounded
+/// by MaxDim.
+template <typename Scalar, int Dim, int MaxDim = Dim>
+MinNormCore<Scalar, Dim, MaxDim> min_norm_core(
+    const Eigen::Map<const Eigen::Matrix<Scalar, Dim, Eigen::Dynamic>>& P,
+    const MinNormPointOptions<Scalar>& options, MinNormScratch<Scalar>& scratch) {
+  MinNormCore<Scalar, Dim, MaxDim> out;
+  const Eigen::Index d = P.rows();
+  const Eigen::Index n = P.cols();
   const int max_iter =
       options.max_iterations > 0 ? options.max_iterations : static_cast<int>(50 * (n + d) + 100);
 
-  MinNormPointResult<Scalar, Dim> res;
   // Start at the input point of least norm.
   Eigen::Index j0 = 0;
   Scalar max_sq = 0;
@@ -109,10 +121,13 @@ MinNormPointResult<Scalar, Dim> min_norm_point_impl(
       }
     }
   }
-  std::vector<int> S{static_cast<int>(j0)};
-  std::vector<Scalar> w{Scalar(1)};
-  std::vector<Scalar> v;
-  Vec x = P.col(j0);
+  std::vector<int>& S = scratch.S;
+  std::vector<Scalar>& w = scratch.w;
+  std::vector<Scalar>& v = scratch.v;
+  S.assign(1, static_cast<int>(j0));
+  w.assign(1, Scalar(1));
+  auto& x = out.x;
+  x = P.col(j0);
   const Scalar z1 = options.relative_tolerance * max_sq;
   // Points closer than this to the origin count as the origin itself.
   const Scalar zero_sq = Scalar(16) * std::numeric_limits<Scalar>::epsilon() *
@@ -126,7 +141,8 @@ MinNormPointResult<Scalar, Dim> min_norm_point_impl(
 
   int it = 0;
   bool converged = false;
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> dots(n);
+  scratch.dots.resize(static_cast<std::size_t>(n));
+  Eigen::Map<Eigen::Matrix<Scalar, Eigen::Dynamic, 1>> dots(scratch.dots.data(), n);
   while (it < max_iter) {
     ++it;
     const Scalar xx = x.squaredNorm();
@@ -149,7 +165,7 @@ MinNormPointResult<Scalar, Dim> min_norm_point_impl(
     // Minor cycles.
     while (it < max_iter) {
       ++it;
-      detail::affine_min_norm<Scalar, Dim>(P, S, v);
+      detail::affine_min_norm<Scalar, Dim, MaxDim>(P, S, v);
       const Scalar vmin = *std::min_element(v.begin(), v.end());
       if (vmin > Scalar(0)) {
         w = v;
@@ -169,8 +185,10 @@ MinNormPointResult<Scalar, Dim> min_norm_point_impl(
         }
       }
       theta = std::clamp(theta, Scalar(0), Scalar(1));
-      std::vector<int> S2;
-      std::vector<Scalar> w2;
+      std::vector<int>& S2 = scratch.S2;
+      std::vector<Scalar>& w2 = scratch.w2;
+      S2.clear();
+      w2.clear();
       Scalar sum = 0;
       for (std::size_t i = 0; i < S.size(); ++i) {
         const Scalar wi = theta * v[i] + (Scalar(1) - theta) * w[i];
@@ -196,8 +214,45 @@ MinNormPointResult<Scalar, Dim> min_norm_point_impl(
       break;
     }
   }
+  recompute_x();
+  out.iterations = it;
+  out.converged = converged;
+  return out;
+}
 
+/// Validates min_norm_point()'s input (throws std::invalid_argument naming the value).
+template <typename Scalar, typename Derived>
+void check_min_norm_input(const Eigen::MatrixBase<Derived>& points,
+                          const MinNormPointOptions<Scalar>& options) {
+  static constexpr const char* kFn = "graspkit::min_norm_point";
+  detail::require(points.cols() > 0, kFn, "points is empty (0 columns)");
+  detail::require(points.rows() > 0, kFn, "points has 0 rows");
+  detail::require_finite(points, kFn, "points");
+  detail::require(options.relative_tolerance >= 0, kFn,
+                  "options.relative_tolerance must be >= 0, got ", options.relative_tolerance);
+  detail::require(options.max_iterations >= 0, kFn, "options.max_iterations must be >= 0, got ",
+                  options.max_iterations);
+}
+
+/// min_norm_point() on a plain matrix: every input shape of one (Scalar, Dim) shares this
+/// function (it is not inline, so an `extern template` declaration of it keeps it out of a
+/// translation unit; see docs/performance.md, "Test suite time").
+template <typename Scalar, int Dim>
+MinNormPointResult<Scalar, Dim> min_norm_point_impl(
+    const Eigen::Matrix<Scalar, Dim, Eigen::Dynamic>& points,
+    const MinNormPointOptions<Scalar>& options) {
+  check_min_norm_input(points, options);
+  MinNormScratch<Scalar> scratch;
+  const Eigen::Map<const Eigen::Matrix<Scalar, Dim, Eigen::Dynamic>> P(points.data(), points.rows(),
+                                                                       points.cols());
+  const MinNormCore<Scalar, Dim, Dim> core = min_norm_core<Scalar, Dim>(P, options, scratch);
+  MinNormPointResult<Scalar, Dim> res;
+  res.point = core.x;
+  res.distance = core.x.norm();
+  res.iterations = core.iterations;
+  res.converged = core.converged;
   // Report with sorted support.
+  const std::vector<int>& S = scratch.S;
   std::vector<std::size_t> order(S.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return S[a] < S[b]; });
@@ -205,13 +260,8 @@ MinNormPointResult<Scalar, Dim> min_norm_point_impl(
   res.weights.reserve(S.size());
   for (std::size_t i : order) {
     res.support.push_back(S[i]);
-    res.weights.push_back(w[i]);
+    res.weights.push_back(scratch.w[i]);
   }
-  recompute_x();
-  res.point = x;
-  res.distance = x.norm();
-  res.iterations = it;
-  res.converged = converged;
   return res;
 }
 
