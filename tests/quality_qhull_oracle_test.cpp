@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "graspkit/mechanics/contact_wrenches.hpp"
+#include "graspkit/mechanics/wrench_space.hpp"
 #include "graspkit/quality/ferrari_canny.hpp"
 #include "graspkit/quality/force_closure.hpp"
 #include "support/point_sets.hpp"
@@ -146,6 +148,84 @@ TEST(QualityQhullOracle, TwoHardFingersAreLowerDimensionalWhereQhullFails) {
   if (qj.ok()) {
     EXPECT_LT(std::abs(qj.origin_margin()), 1e-9);
   }
+}
+
+// Q∞: ferrari_canny of random L∞ wrench spaces (Minkowski sums of 2–3 contacts' edge sets, with
+// and without the zero wrench) against Qhull's hull of the same points; flat sums (Qhull's
+// QH6154) must be kLowerDimensional. Qhull 2020.2 also stops with a precision error on some
+// large, highly structured sums (QH6297 / QH6271, 2 of 120 in the session-12 audit); those are
+// counted, and graspkit must still return a status.
+TEST(QualityQhullOracle, LinfWrenchSpacesMatchQhull) {
+  std::mt19937 rng{kSeed + 2};
+  const int cases = kCases / 3;
+  int closure = 0;
+  int compared = 0;
+  int flat = 0;
+  int qhull_failed = 0;
+  for (int t = 0; t < cases; ++t) {
+    const int k = 2 + static_cast<int>(rng() % 2);
+    const bool sphere = rng() % 2 == 0;
+    const auto cs = sphere
+                        ? graspkit::test::sphere_contacts(k, rng, 0.05)
+                        : graspkit::test::box_contacts(k, rng, Eigen::Vector3d(0.03, 0.02, 0.05));
+    graspkit::ContactModel<double> model;
+    model.num_edges = 4 + static_cast<int>(rng() % 5);  // ≤ 8: at most 9^3 = 729 points
+    model.friction = 0.2 + 0.8 * static_cast<double>(rng() % 1000) / 1000;
+    model.type =
+        rng() % 2 ? graspkit::ContactType::kHardFinger : graspkit::ContactType::kSoftFinger;
+    graspkit::TorqueOptions<double> torque;
+    torque.torque_scale = 0.05;
+    Eigen::Matrix3Xd p(3, k);
+    Eigen::Matrix3Xd n(3, k);
+    for (int i = 0; i < k; ++i) {
+      p.col(i) = cs[static_cast<std::size_t>(i)].position;
+      n.col(i) = cs[static_cast<std::size_t>(i)].normal;
+    }
+    graspkit::LinfOptions lo;
+    lo.include_zero_wrench = rng() % 2 == 0;
+    const auto ws = graspkit::linf_wrench_space(p, n, model, torque, lo);
+    const std::string what = "case " + std::to_string(t) + " k=" + std::to_string(k) +
+                             " m=" + std::to_string(model.num_edges) +
+                             " P=" + std::to_string(ws.num_points()) +
+                             (lo.include_zero_wrench ? " with 0" : "");
+    const auto q = graspkit::test::qhull_hull(ws.wrenches);
+    for (auto alg : {graspkit::QualityAlgorithm::kAuto, graspkit::QualityAlgorithm::kFullHull}) {
+      graspkit::QualityOptions<double> o;
+      o.algorithm = alg;
+      const auto r = graspkit::ferrari_canny(ws, o);
+      EXPECT_EQ(graspkit::is_force_closure(ws, o), r.force_closure) << what;
+      if (!q.ok() && q.error_id == 6154) {
+        // Flat: the sum of two hard contacts' polygons spans 4 dimensions, and contacts on
+        // parallel faces leave the sum of three flat too.
+        EXPECT_EQ(r.status, graspkit::QualityStatus::kLowerDimensional) << what;
+        EXPECT_LT(r.affine_rank, 6) << what;
+        if (alg == graspkit::QualityAlgorithm::kFullHull) ++flat;
+        continue;
+      }
+      if (!q.ok()) {  // Qhull's precision errors: no reference
+        if (alg == graspkit::QualityAlgorithm::kFullHull) ++qhull_failed;
+        continue;
+      }
+      const double qm = q.origin_margin();
+      EXPECT_EQ(r.force_closure, qm > r.tolerance) << what << " qhull " << qm;
+      if (qm > r.tolerance) {
+        EXPECT_NEAR(r.epsilon, qm, 1e-9 * qm) << what;
+      } else if (r.num_facets > 0) {
+        EXPECT_NEAR(r.signed_margin, qm, 1e-9 * std::max(1.0, std::abs(qm))) << what;
+      } else {
+        EXPECT_GE(r.distance_outside, -qm - 1e-12) << what;  // found outside without a hull
+      }
+      if (alg == graspkit::QualityAlgorithm::kFullHull) {
+        ++compared;
+        closure += r.force_closure;
+      }
+    }
+  }
+  EXPECT_EQ(compared + flat + qhull_failed, cases);
+  EXPECT_LE(qhull_failed, cases / 8);
+  EXPECT_GT(compared, cases / 3);
+  EXPECT_GT(flat, 0);
+  EXPECT_GT(closure, 0);
 }
 
 }  // namespace
