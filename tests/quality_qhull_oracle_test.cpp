@@ -30,6 +30,18 @@ struct Case {
   graspkit::Matrix6X<double> W;
 };
 
+// Positions and normals of test contacts as 3 × k matrices.
+void split_contacts(const std::vector<graspkit::test::TestContact>& cs, Eigen::Matrix3Xd& p,
+                    Eigen::Matrix3Xd& n) {
+  const Eigen::Index k = static_cast<Eigen::Index>(cs.size());
+  p.resize(3, k);
+  n.resize(3, k);
+  for (Eigen::Index i = 0; i < k; ++i) {
+    p.col(i) = cs[static_cast<std::size_t>(i)].position;
+    n.col(i) = cs[static_cast<std::size_t>(i)].normal;
+  }
+}
+
 // Random contacts on a sphere (radius 0.05) or box, built with graspkit's own mechanics module.
 Case random_case(std::mt19937& rng) {
   std::uniform_int_distribution<int> contacts(2, 8);
@@ -50,12 +62,9 @@ Case random_case(std::mt19937& rng) {
                                : graspkit::SoftFingerModel::kLinearizedElliptic;
   graspkit::TorqueOptions<double> torque;
   torque.torque_scale = 0.05;
-  Eigen::Matrix3Xd p(3, k);
-  Eigen::Matrix3Xd n(3, k);
-  for (int i = 0; i < k; ++i) {
-    p.col(i) = cs[static_cast<std::size_t>(i)].position;
-    n.col(i) = cs[static_cast<std::size_t>(i)].normal;
-  }
+  Eigen::Matrix3Xd p;
+  Eigen::Matrix3Xd n;
+  split_contacts(cs, p, n);
   Case c;
   c.description = std::string(sphere ? "sphere" : "box") + " k=" + std::to_string(k) +
                   " m=" + std::to_string(model.num_edges) +
@@ -175,12 +184,9 @@ TEST(QualityQhullOracle, LinfWrenchSpacesMatchQhull) {
         rng() % 2 ? graspkit::ContactType::kHardFinger : graspkit::ContactType::kSoftFinger;
     graspkit::TorqueOptions<double> torque;
     torque.torque_scale = 0.05;
-    Eigen::Matrix3Xd p(3, k);
-    Eigen::Matrix3Xd n(3, k);
-    for (int i = 0; i < k; ++i) {
-      p.col(i) = cs[static_cast<std::size_t>(i)].position;
-      n.col(i) = cs[static_cast<std::size_t>(i)].normal;
-    }
+    Eigen::Matrix3Xd p;
+    Eigen::Matrix3Xd n;
+    split_contacts(cs, p, n);
     graspkit::LinfOptions lo;
     lo.include_zero_wrench = rng() % 2 == 0;
     const auto ws = graspkit::linf_wrench_space(p, n, model, torque, lo);
