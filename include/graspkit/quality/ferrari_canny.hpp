@@ -93,10 +93,10 @@ void check_quality_options(const QualityOptions<Scalar>& o, const char* fn) {
 }
 
 /// Rank of the affine hull of the columns of W: the number of singular values of the centred
-/// matrix above `tol`. A d × d factor R with RᵀR = AᵀA for the N × d centred transpose A comes
-/// from Householder QRs of [R; next ≤ d rows of A] (a blocked QR, as stable as one QR of A),
-/// then the SVD of R. Every QR is of a tall matrix, and all storage has a fixed capacity
-/// (d ≤ kQualityMaxDim): no heap.
+/// matrix above `tol`. The d × d triangular factor R of the N × d centred transpose A (RᵀR =
+/// AᵀA) is accumulated one row of A at a time by Givens rotations (a QR factorisation, as
+/// stable as Householder's) on A scaled to max |A_ij| = 1; the SVD of R gives the singular
+/// values. All storage has a fixed capacity (d ≤ kQualityMaxDim): no heap.
 template <typename Derived>
 int affine_rank(const Eigen::MatrixBase<Derived>& W, double tol) {
   constexpr int Dim = Derived::RowsAtCompileTime;
@@ -105,28 +105,32 @@ int affine_rank(const Eigen::MatrixBase<Derived>& W, double tol) {
   const Eigen::Index n = W.cols();
   if (n <= 1) return n == 1 ? 0 : -1;
   const Eigen::Matrix<double, Dim, 1, 0, kMax, 1> c = W.rowwise().mean();
-  using Block = Eigen::Matrix<double, Eigen::Dynamic, Dim, 0, 2 * kMax, kMax>;
+  // work on A / s, s = max |A_ij|, so that the squares below neither overflow nor underflow
+  const double s = (W.colwise() - c).cwiseAbs().maxCoeff();
+  if (!(s > 0)) return 0;
   Eigen::Matrix<double, Dim, Dim, 0, kMax, kMax> R(d, d);
   R.setZero();
-  Eigen::Index r = 0;  // rows of R filled so far (≤ d)
-  for (Eigen::Index j0 = 0; j0 < n; j0 += d) {
-    const Eigen::Index k = std::min<Eigen::Index>(d, n - j0);
-    Block B(r + k, d);
-    B.topRows(r) = R.topRows(r);
-    for (Eigen::Index i = 0; i < k; ++i) B.row(r + i) = (W.col(j0 + i) - c).transpose();
-    const Eigen::Index rr = std::min<Eigen::Index>(r + k, d);
-    if (r + k > d) {  // (fewer rows than d need no factor: any matrix with BᵀB will do)
-      const Eigen::HouseholderQR<Block> qr(B);
-      R.topRows(rr) = qr.matrixQR().topRows(rr).template triangularView<Eigen::Upper>();
-    } else {
-      R.topRows(rr) = B.topRows(rr);
+  Eigen::Matrix<double, Dim, 1, 0, kMax, 1> a(d);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    a = (W.col(j) - c) / s;
+    for (Eigen::Index i = 0; i < d; ++i) {  // rotate (R_i, a) so that a_i becomes 0
+      const double y = a(i);
+      if (y == 0) continue;
+      const double x = R(i, i);
+      const double h = std::sqrt(x * x + y * y);
+      const double cs = x / h, sn = y / h;
+      R(i, i) = h;
+      for (Eigen::Index k = i + 1; k < d; ++k) {
+        const double t = R(i, k);
+        R(i, k) = cs * t + sn * a(k);
+        a(k) = cs * a(k) - sn * t;
+      }
     }
-    r = rr;
   }
   const Eigen::JacobiSVD<Eigen::Matrix<double, Dim, Dim, 0, kMax, kMax>> svd(R);
   int rank = 0;
   for (Eigen::Index i = 0; i < svd.singularValues().size(); ++i)
-    if (svd.singularValues()(i) > tol) ++rank;
+    if (svd.singularValues()(i) * s > tol) ++rank;
   return rank;
 }
 
