@@ -58,8 +58,8 @@ void affine_min_norm(const Eigen::MatrixBase<Derived>& P, const std::vector<int>
   constexpr int kMaxCols = kMaxRows == Eigen::Dynamic ? Eigen::Dynamic : kMaxRows + 1;
   const int k = static_cast<int>(idx.size());
   v.assign(static_cast<std::size_t>(k), Scalar(0));
-  if (k == 1) {
-    v[0] = 1;
+  if (k <= 1) {  // (k ≥ 1 always; "≤" also tells the optimiser that D below is not empty)
+    if (k == 1) v[0] = 1;
     return;
   }
   const Eigen::Index d = P.rows();
