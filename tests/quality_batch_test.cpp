@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
-#include <cstring>
 #include <limits>
 #include <random>
 #include <vector>
@@ -12,21 +11,14 @@
 #include "graspkit/quality/force_closure.hpp"
 #include "support/expect_invalid.hpp"
 #include "support/point_sets.hpp"
+#include "support/quality_compare.hpp"
 
 namespace {
 
 using graspkit::test::invalid_argument_message;
+using graspkit::test::same_bits;
 using ::testing::HasSubstr;
 constexpr unsigned kSeed = 5150;
-
-bool same_bits(const graspkit::FerrariCannyResult<double>& a,
-               const graspkit::FerrariCannyResult<double>& b) {
-  return a.status == b.status && a.force_closure == b.force_closure &&
-         std::memcmp(&a.epsilon, &b.epsilon, sizeof(double)) == 0 &&
-         std::memcmp(&a.signed_margin, &b.signed_margin, sizeof(double)) == 0 &&
-         std::memcmp(&a.distance_outside, &b.distance_outside, sizeof(double)) == 0 &&
-         a.num_facets == b.num_facets && a.affine_rank == b.affine_rank;
-}
 
 std::vector<graspkit::Matrix6X<double>> grasps(int count) {
   std::mt19937 rng{kSeed};

@@ -8,7 +8,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
-#include <cstring>
 #include <limits>
 #include <random>
 #include <string>
@@ -20,23 +19,13 @@
 #include "graspkit/quality/force_closure.hpp"
 #include "support/expect_invalid.hpp"
 #include "support/point_sets.hpp"
+#include "support/quality_compare.hpp"
 
 namespace {
 
 using graspkit::test::expect_invalid;
+using graspkit::test::same_bits;
 constexpr unsigned kSeed = 20261221;
-
-template <typename Scalar>
-bool same_bits(const graspkit::FerrariCannyResult<Scalar>& a,
-               const graspkit::FerrariCannyResult<Scalar>& b) {
-  return a.status == b.status && a.force_closure == b.force_closure &&
-         std::memcmp(&a.epsilon, &b.epsilon, sizeof(Scalar)) == 0 &&
-         std::memcmp(&a.signed_margin, &b.signed_margin, sizeof(Scalar)) == 0 &&
-         std::memcmp(&a.distance_outside, &b.distance_outside, sizeof(Scalar)) == 0 &&
-         std::memcmp(&a.tolerance, &b.tolerance, sizeof(Scalar)) == 0 &&
-         a.num_facets == b.num_facets && a.affine_rank == b.affine_rank &&
-         a.algorithm == b.algorithm;
-}
 
 // Random grasps of every size the generator makes, interleaved with the awkward ones: the
 // rank-5 two-hard-finger set, too few wrenches, a set with the origin far outside, duplicates.

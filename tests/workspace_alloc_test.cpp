@@ -191,7 +191,6 @@ TEST(WorkspaceAlloc, QuickhullWorkspaceIn3DAndFloat) {
     (void)ws3.compute(ball);
     (void)ws3.compute(sphere);
   }
-  EXPECT_EQ(count_heap([&] { (void)ws3.compute(sphere); }).news, 0);
   const HeapEvents e = count_heap([&] { (void)ws3.compute(sphere); });
   EXPECT_EQ(e.news, 0);
   EXPECT_EQ(e.eigen, 0);

@@ -1641,7 +1641,8 @@ class QuickhullWorkspace {
     return r == d;
   }
 
-  /// dst = src, reusing dst's buffers (the subspace hull of a lower-dimensional input).
+  /// dst = src, reusing dst's buffers (the subspace hull of a lower-dimensional input). Lists
+  /// every member of ConvexHull: extend it with the class.
   void copy_hull(const ConvexHull<Scalar, Eigen::Dynamic>& src,
                  ConvexHull<Scalar, Eigen::Dynamic>& dst) {
     dst.status_ = src.status_;
@@ -1802,10 +1803,13 @@ void QuickhullWorkspace<Scalar, Dim>::run(const QuickhullOptions<Scalar>& option
   }
   sub_->run(options, tol);
   skipped_ = sub_->skipped_;
-  if (hull_.subspace_ && hull_.subspace_.use_count() > 1) hull_.subspace_.reset();
-  if (!hull_.subspace_) hull_.subspace_ = std::move(spare_subspace_);
-  if (!hull_.subspace_ || hull_.subspace_.use_count() > 1)
-    hull_.subspace_ = std::make_shared<ConvexHull<Scalar, Eigen::Dynamic>>();
+  if (hull_.subspace_.use_count() > 1) hull_.subspace_.reset();  // a copy of the hull keeps it
+  if (!hull_.subspace_) {
+    hull_.subspace_ = spare_subspace_ ? std::move(spare_subspace_)
+                                      : std::make_shared<ConvexHull<Scalar, Eigen::Dynamic>>();
+  }
+  // A copy into the kept buffers, not a swap with sub_->hull_: a swap would hand the
+  // sub-workspace the buffers of an older subspace hull, sized for another input.
   copy_hull(sub_->hull_, *hull_.subspace_);
   hull_.vertices_ = sub_->hull_.vertices_;
 }

@@ -179,9 +179,6 @@ class QualityEvaluator {
     return min_norm_core<double, Dim, kQualityMaxDim>(W, MinNormPointOptions<double>{}, min_norm_)
         .x.norm();
   }
-  void set_outside_distance(const MatMap& W, FerrariCannyResult<double>& r) {
-    r.distance_outside = outside_distance(W);
-  }
 
   QuickhullWorkspace<double, Dim> workspace_;
   OriginQueryWorkspace<double, Dim> origin_query_;
@@ -214,7 +211,7 @@ FerrariCannyResult<double> QualityEvaluator<Dim>::evaluate(const MatMap& W,
   if (n <= d) {
     r.status = QualityStatus::kTooFewWrenches;
     r.affine_rank = affine_rank(W, tol);
-    set_outside_distance(W, r);
+    r.distance_outside = outside_distance(W);
     r.signed_margin = -r.distance_outside;
     return r;
   }
@@ -254,7 +251,7 @@ FerrariCannyResult<double> QualityEvaluator<Dim>::evaluate(const MatMap& W,
   r.affine_rank = affine_rank(W, tol);
   if (r.affine_rank < d) {
     r.status = QualityStatus::kLowerDimensional;
-    set_outside_distance(W, r);
+    r.distance_outside = outside_distance(W);
     r.signed_margin = -r.distance_outside;
     return r;
   }
@@ -278,7 +275,7 @@ FerrariCannyResult<double> QualityEvaluator<Dim>::evaluate(const MatMap& W,
   if (hull.status() != HullStatus::kOk) {
     r.status = QualityStatus::kLowerDimensional;
     r.affine_rank = std::min(r.affine_rank, hull.affine_rank());
-    if (full) set_outside_distance(W, r);
+    if (full) r.distance_outside = outside_distance(W);
     r.signed_margin = -r.distance_outside;
     return r;
   }
@@ -303,7 +300,7 @@ FerrariCannyResult<double> QualityEvaluator<Dim>::evaluate(const MatMap& W,
     return r;
   }
   r.status = margin >= -tol ? QualityStatus::kOriginOnBoundary : QualityStatus::kOriginOutside;
-  if (full) set_outside_distance(W, r);
+  if (full) r.distance_outside = outside_distance(W);
   if (r.status == QualityStatus::kOriginOutside && r.distance_outside <= tol) {
     // Min-norm point says the origin is within tolerance: trust the exact distance.
     r.status = QualityStatus::kOriginOnBoundary;
