@@ -9,7 +9,7 @@
 // Families (the argument indexes the input table, the label names it):
 //   Eps_*      : Ferrari–Canny ε (min facet offset) and force-closure verdict of 6-D sets
 //                (Quickhull, origin_query exact ε and early-exit verdict, quality API)
-//   Hull3D_*   : full 3-D hull of 10^3..10^5 points (ball, sphere, cube, and a cube surface
+//   Hull3D_*   : full 3-D hull of 10^3..10^6 points (ball, sphere, cube, and a cube surface
 //                with Gaussian noise 1e-13, nearly coplanar at the hull tolerance, bug B8 of
 //                docs/known_hull_bugs.md)
 //   HullMesh_* : full 3-D hull of the vertices of five YCB meshes (../shared/meshes; skipped
@@ -192,13 +192,17 @@ struct Case3 {
 };
 
 const Case3& case3(benchmark::State& state) {
-  static std::vector<Case3> cache(12);
+  static std::vector<Case3> cache(16);
   const int kind = static_cast<int>(state.range(0));  // 0 ball, 1 sphere, 2 cube, 3 noisy cube
   const int n = static_cast<int>(state.range(1));
-  const int slot = kind * 3 + (n == 1000 ? 0 : n == 10000 ? 1 : 2);
+  const int size_index = n == 1000 ? 0 : n == 10000 ? 1 : n == 100000 ? 2 : 3;
+  const int slot = kind * 4 + size_index;
+  // (the seeds of 10^3..10^5 are those of earlier sessions; 10^6 came later)
+  const unsigned seed = size_index < 3 ? 777u + static_cast<unsigned>(kind * 3 + size_index)
+                                       : 789u + static_cast<unsigned>(kind);
   Case3& c = cache[static_cast<std::size_t>(slot)];
   if (c.p.cols() != n) {
-    std::mt19937 rng{777u + static_cast<unsigned>(slot)};
+    std::mt19937 rng{seed};
     const char* names[] = {"ball", "sphere", "cube", "noisy_cube_surface"};
     c.name = std::string(names[kind]) + "_" + std::to_string(n);
     c.p = kind == 0   ? Eigen::Matrix3Xd(ball_points(3, n, rng))
@@ -246,7 +250,7 @@ void Hull3D_Graspkit(benchmark::State& state) {
 
 void hull3_args(benchmark::internal::Benchmark* b) {
   for (int kind = 0; kind < 4; ++kind) {
-    for (int n : {1000, 10000, 100000}) b->Args({kind, n});
+    for (int n : {1000, 10000, 100000, 1000000}) b->Args({kind, n});
   }
   b->Unit(benchmark::kMillisecond);
 }
@@ -290,8 +294,25 @@ void HullNoisyNd_Graspkit(benchmark::State& state) {
   time_hull(state, [&] { return ws.compute(c.p).num_facets(); });
 }
 
+/// The same hulls with the dimension fixed at compile time (QuickhullWorkspace<double, 4 / 5 /
+/// 6>), as a caller with a known dimension would build them: identical hulls, unrolled loops.
+void HullNoisyNd_GraspkitFixedDim(benchmark::State& state) {
+  const CaseNd& c = case_nd(state);
+  if (c.p.rows() == 4) {
+    graspkit::QuickhullWorkspace<double, 4> ws;
+    time_hull(state, [&] { return ws.compute(c.p).num_facets(); });
+  } else if (c.p.rows() == 5) {
+    graspkit::QuickhullWorkspace<double, 5> ws;
+    time_hull(state, [&] { return ws.compute(c.p).num_facets(); });
+  } else {
+    graspkit::QuickhullWorkspace<double, 6> ws;
+    time_hull(state, [&] { return ws.compute(c.p).num_facets(); });
+  }
+}
+
 BENCHMARK(HullNoisyNd_Qhull)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK(HullNoisyNd_Graspkit)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(HullNoisyNd_GraspkitFixedDim)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
 // --- 3-D hulls of real meshes (../shared/meshes; skipped when absent) -------------------------
 

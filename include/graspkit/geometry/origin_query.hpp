@@ -148,7 +148,18 @@ class OriginQueryWorkspace {
                                               const char* fn) {
     validate(points, options, fn);
     engine_.load(points);
-    return solve(options);
+    // Points far from unit magnitude are solved scaled by 2^k (exact; docs/quickhull.md,
+    // "Scale"): the tolerances and threshold scale with them, the margins scale back.
+    const int k = engine_.normalize_scale();
+    if (k == 0) return solve(options);
+    OriginQueryOptions<Scalar> scaled = options;
+    scaled.absolute_tolerance = std::ldexp(options.absolute_tolerance, k);
+    scaled.threshold = std::ldexp(options.threshold, k);
+    OriginQueryResult<Scalar> r = solve(scaled);
+    r.margin_lower = std::ldexp(r.margin_lower, -k);
+    r.margin_upper = std::ldexp(r.margin_upper, -k);
+    r.tolerance = std::ldexp(r.tolerance, -k);
+    return r;
   }
 
  private:

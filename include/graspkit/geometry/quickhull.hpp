@@ -193,7 +193,7 @@ class QuickhullWorkspace {
     static constexpr const char* kFn = "graspkit::QuickhullWorkspace::compute";
     validate(points, options, kFn);
     engine_.load(points);
-    run(options, -1);
+    run_normalized(options);
     return hull_;
   }
 
@@ -357,6 +357,39 @@ class QuickhullWorkspace {
 
   /// Runs on the loaded engine; forced_tol > 0 overrides the options' tolerance.
   void run(const QuickhullOptions<Scalar>& options, Real forced_tol);
+
+  /// run() on the loaded points scaled by the power of two 2^k that brings their largest
+  /// |coordinate| into [1, 2), when it lies outside [2^-60, 2^60) (detail::normalizing_exponent;
+  /// docs/quickhull.md, "Scale"); the hull is then scaled back by 2^-k. Scaling by a power of
+  /// two is exact, so the hull of 2^j·P is that of P with offsets, tolerance, origin and volume
+  /// scaled, for every j whose 2^j·P is representable: no squared norm, tolerance or d-fold
+  /// predicate product overflows or underflows.
+  void run_normalized(const QuickhullOptions<Scalar>& options) {
+    const std::size_t size = static_cast<std::size_t>(engine_.dim()) * engine_.num_points();
+    Real* x = engine_.raw_points();
+    const int k = detail::normalizing_exponent(detail::max_abs_entry(x, size));
+    if (k == 0) {
+      run(options, -1);
+      return;
+    }
+    detail::scale_by_power_of_two(x, size, k);
+    const Real absolute = static_cast<Real>(options.absolute_tolerance);
+    run(options, absolute > 0 ? std::ldexp(absolute, k) : Real(-1));
+    scale_hull(hull_, -k);
+  }
+
+  /// Scales hull h (of points scaled by 2^-e) back by 2^e: offsets, tolerance, affine origin,
+  /// volume (by 2^(e·dimension)) and the subspace hull. Normals, basis and indices are
+  /// invariant.
+  template <typename S, int D>
+  static void scale_hull(ConvexHull<S, D>& h, int e) {
+    for (Eigen::Index f = 0; f < h.offsets_.size(); ++f)
+      h.offsets_(f) = std::ldexp(h.offsets_(f), e);
+    h.tol_ = std::ldexp(h.tol_, e);
+    h.volume_ = std::ldexp(h.volume_, e * h.dim_);
+    for (Eigen::Index i = 0; i < h.origin_.size(); ++i) h.origin_(i) = std::ldexp(h.origin_(i), e);
+    if (h.subspace_) scale_hull(*h.subspace_, e);
+  }
 
   void run_1d(Real tol) {
     if constexpr (Dim != 1 && Dim != Eigen::Dynamic) {
@@ -1741,7 +1774,7 @@ void QuickhullWorkspace<Scalar, Dim>::run(const QuickhullOptions<Scalar>& option
     // collapsed (bug B10), or when the options ask for it.
     // (exact d-D signs need products of d coordinate differences that do not overflow)
     bool exact = false;
-    bool may_build_exact = d >= 4 && maxabs <= Real(1e40);
+    bool may_build_exact = d >= 4 && maxabs <= std::ldexp(Real(1), detail::kSafeScaleExponent);
     if (d == 3) {
       exact = engine_.build_exact3(tol);
     } else if (may_build_exact && options.exact_construction) {
@@ -1821,7 +1854,7 @@ ConvexHull<Scalar, Dim> quickhull(const Eigen::MatrixBase<Derived>& points,
   static constexpr const char* kFn = "graspkit::quickhull";
   QuickhullWorkspace<Scalar, Dim>::validate(points, options, kFn);
   ws.engine_.load(points);
-  ws.run(options, -1);
+  ws.run_normalized(options);
   return ws.take_hull();
 }
 

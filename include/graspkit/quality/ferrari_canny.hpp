@@ -157,23 +157,44 @@ class QualityEvaluator {
   QualityEvaluator& operator=(QualityEvaluator&&) = default;
 
   /// Copies W (float or double, any expression) into the evaluator's double buffer, which
-  /// keeps its capacity between calls; the map is valid until the next load().
+  /// keeps its capacity between calls; the map is valid until the next load(). A W whose
+  /// largest |entry| lies outside [2^-60, 2^60) is stored scaled by the power of two that
+  /// brings it into [1, 2) (exact; docs/quickhull.md, "Scale"), and evaluate() scales its
+  /// result back, so that no squared norm or predicate product overflows or underflows.
   template <typename Derived>
   MatMap load(const Eigen::MatrixBase<Derived>& W) {
     const Eigen::Index d = W.rows();
     const Eigen::Index n = W.cols();
-    buffer_.resize(static_cast<std::size_t>(d * n));
+    const std::size_t size = static_cast<std::size_t>(d * n);
+    buffer_.resize(size);
     Eigen::Map<Mat>(buffer_.data(), d, n) = W.template cast<double>();
+    scale_exponent_ = normalizing_exponent(max_abs_entry(buffer_.data(), size));
+    if (scale_exponent_ != 0) scale_by_power_of_two(buffer_.data(), size, scale_exponent_);
     return MatMap(buffer_.data(), d, n);
   }
 
-  /// Classifies the origin against conv(W) and measures ε (see ferrari_canny). Once the
-  /// evaluator's buffers have grown, it allocates only when it builds the full hull (the two
-  /// output arrays of a new facet count, docs/quickhull.md).
+  /// Classifies the origin against conv(W) and measures ε (see ferrari_canny); W is the map of
+  /// the last load(), the result in the units of the loaded matrix. Once the evaluator's
+  /// buffers have grown, it allocates only when it builds the full hull (the two output
+  /// arrays of a new facet count, docs/quickhull.md).
   FerrariCannyResult<double> evaluate(const MatMap& W, double relative_tolerance,
-                                      QualityAlgorithm algorithm, bool verdict_only);
+                                      QualityAlgorithm algorithm, bool verdict_only) {
+    FerrariCannyResult<double> r = evaluate_loaded(W, relative_tolerance, algorithm, verdict_only);
+    if (scale_exponent_ != 0) {
+      const int e = -scale_exponent_;
+      r.epsilon = std::ldexp(r.epsilon, e);
+      r.signed_margin = std::ldexp(r.signed_margin, e);
+      r.distance_outside = std::ldexp(r.distance_outside, e);
+      r.tolerance = std::ldexp(r.tolerance, e);
+    }
+    return r;
+  }
 
  private:
+  /// evaluate() in the scaled units of the loaded buffer.
+  FerrariCannyResult<double> evaluate_loaded(const MatMap& W, double relative_tolerance,
+                                             QualityAlgorithm algorithm, bool verdict_only);
+
   /// Wolfe's distance from the origin to conv(W) (min_norm_point with default options).
   double outside_distance(const MatMap& W) {
     return min_norm_core<double, Dim, kQualityMaxDim>(W, MinNormPointOptions<double>{}, min_norm_)
@@ -184,6 +205,7 @@ class QualityEvaluator {
   OriginQueryWorkspace<double, Dim> origin_query_;
   MinNormScratch<double> min_norm_;
   std::vector<double> buffer_;
+  int scale_exponent_ = 0;  // the loaded buffer holds 2^scale_exponent_ · W
 };
 
 // Out of the class body on purpose: member functions defined in the class are inline, and an
@@ -196,10 +218,10 @@ template <int Dim>
 QualityEvaluator<Dim>::~QualityEvaluator() = default;
 
 template <int Dim>
-FerrariCannyResult<double> QualityEvaluator<Dim>::evaluate(const MatMap& W,
-                                                           double relative_tolerance,
-                                                           QualityAlgorithm algorithm,
-                                                           bool verdict_only) {
+FerrariCannyResult<double> QualityEvaluator<Dim>::evaluate_loaded(const MatMap& W,
+                                                                  double relative_tolerance,
+                                                                  QualityAlgorithm algorithm,
+                                                                  bool verdict_only) {
   FerrariCannyResult<double> r;
   const Eigen::Index d = W.rows();
   const Eigen::Index n = W.cols();

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "graspkit/core/error.hpp"
+#include "graspkit/geometry/detail/hull_input.hpp"
 
 /// @file
 /// Minimum-norm point of a polytope given by its points (Wolfe 1976), the Euclidean distance from
@@ -242,6 +243,19 @@ MinNormPointResult<Scalar, Dim> min_norm_point_impl(
     const Eigen::Matrix<Scalar, Dim, Eigen::Dynamic>& points,
     const MinNormPointOptions<Scalar>& options) {
   check_min_norm_input(points, options);
+  // Points far from unit magnitude: solved scaled by 2^k (exact), so that no squared norm
+  // overflows or underflows; the point and its norm scale back, the weights do not change
+  // (docs/quickhull.md, "Scale").
+  const int k = normalizing_exponent(static_cast<double>(points.cwiseAbs().maxCoeff()));
+  if (k != 0) {
+    Eigen::Matrix<Scalar, Dim, Eigen::Dynamic> scaled = points;
+    for (Eigen::Index i = 0; i < scaled.size(); ++i)
+      scaled.data()[i] = std::ldexp(scaled.data()[i], k);
+    MinNormPointResult<Scalar, Dim> res = min_norm_point_impl<Scalar, Dim>(scaled, options);
+    for (Eigen::Index i = 0; i < res.point.size(); ++i) res.point(i) = std::ldexp(res.point(i), -k);
+    res.distance = std::ldexp(res.distance, -k);
+    return res;
+  }
   MinNormScratch<Scalar> scratch;
   const Eigen::Map<const Eigen::Matrix<Scalar, Dim, Eigen::Dynamic>> P(points.data(), points.rows(),
                                                                        points.cols());

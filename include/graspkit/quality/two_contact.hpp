@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "graspkit/core/error.hpp"
+#include "graspkit/geometry/detail/hull_input.hpp"
 
 /// @file
 /// Nguyen's two-contact force-closure test (V.-D. Nguyen, "Constructing force-closure grasps",
@@ -27,6 +28,8 @@ namespace graspkit {
 /// The test is exact for planar grasps and for soft-finger contacts in 3-D; for two hard
 /// fingers in 3-D the grasp cannot resist torsion about the contact axis (its 6-D wrench set is
 /// lower-dimensional, see `ferrari_canny`), so the test is the usual antipodal criterion.
+/// Positions and normals of any magnitude are handled: far from unit size they are scaled by
+/// a power of two first, which leaves the verdict unchanged (docs/quickhull.md, "Scale").
 ///
 /// @param p1,p2 contact positions (2- or 3-vectors, same size; object frame, metres).
 /// @param n1,n2 inward contact normals (same size as p1; need not be unit, must be non-zero).
@@ -70,6 +73,23 @@ template <typename D1, typename D2, typename D3, typename D4>
     m1(i) = static_cast<Scalar>(n1(i));
     m2(i) = static_cast<Scalar>(n2(i));
   }
+  // Far from unit magnitude (docs/quickhull.md, "Scale"), the positions (together) and each
+  // normal are scaled by a power of two first. That is exact, and the test below is homogeneous
+  // in d and in each normal, so the verdict is unchanged, while no squared norm overflows or
+  // underflows (which read contacts 1e200 m apart as coincident).
+  const auto normalize = [](Vec& u, Vec* v) {
+    double m = static_cast<double>(u.cwiseAbs().maxCoeff());
+    if (v) m = std::max(m, static_cast<double>(v->cwiseAbs().maxCoeff()));
+    const int k = detail::normalizing_exponent(m);
+    for (Eigen::Index i = 0; i < 3 && k != 0; ++i) {
+      u(i) = std::ldexp(u(i), k);
+      if (v) (*v)(i) = std::ldexp((*v)(i), k);
+    }
+    return k;
+  };
+  const int position_exponent = normalize(a, &b);
+  normalize(m1, nullptr);
+  normalize(m2, nullptr);
   const Scalar n1_norm = m1.norm();
   const Scalar n2_norm = m2.norm();
   detail::require(n1_norm > 0, kFn, "n1 must be non-zero");
@@ -78,7 +98,8 @@ template <typename D1, typename D2, typename D3, typename D4>
   const Scalar len = d.norm();
   const Scalar scale = std::max(a.norm(), b.norm());
   detail::require(len > Scalar(4) * std::numeric_limits<Scalar>::epsilon() * scale && len > 0, kFn,
-                  "contacts coincide: p1 = p2 (distance ", len, ")");
+                  "contacts coincide: p1 = p2 (distance ", std::ldexp(len, -position_exponent),
+                  ")");
   // cos(atan mu) = 1 / sqrt(1 + mu^2); compare n.d > |n||d| cos.
   const Scalar c = Scalar(1) / std::sqrt(Scalar(1) + mu * mu);
   const bool ok1 = m1.dot(d) > c * n1_norm * len;

@@ -1,7 +1,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
 #include "graspkit/core/error.hpp"
@@ -46,6 +48,37 @@ inline double hull_distance_tolerance(double absolute, double relative, double r
                                       double maxabs, int d) {
   if (absolute > 0) return absolute;
   return relative * radius + 8 * d * std::numeric_limits<double>::epsilon() * maxabs;
+}
+
+/// Inputs whose largest |coordinate| lies in [2^-kSafeScaleExponent, 2^kSafeScaleExponent)
+/// are used as given; others are first scaled by a power of two (normalizing_exponent()).
+/// Inside that range the d-fold products of the exact d-D predicates (d ≤ 8, exact_orient_nd.hpp)
+/// and the squared norms of every tolerance and plane computation neither overflow nor
+/// underflow.
+inline constexpr int kSafeScaleExponent = 60;
+
+/// The exponent k for which 2^k · maxabs lies in [1, 2), when `maxabs` (the largest |x_ij| of
+/// an input, ≥ 0) is outside the safe range above; 0 otherwise (and for maxabs = 0). Scaling by
+/// 2^k is exact (barring coordinates that become subnormal, which lie more than 2^-1020 times
+/// the extent below it), so a hull or quality computed on the scaled input and scaled back by
+/// 2^-k does not depend on the magnitude of the input (docs/quickhull.md, "Scale").
+inline int normalizing_exponent(double maxabs) {
+  if (!(maxabs > 0) || !std::isfinite(maxabs)) return 0;
+  const int e = std::ilogb(maxabs);  // maxabs ∈ [2^e, 2^(e+1))
+  if (e >= -kSafeScaleExponent && e < kSafeScaleExponent) return 0;
+  return -e;
+}
+
+/// x_i ← 2^k · x_i for the n entries of x (exact unless a result is subnormal).
+inline void scale_by_power_of_two(double* x, std::size_t n, int k) {
+  for (std::size_t i = 0; i < n; ++i) x[i] = std::ldexp(x[i], k);
+}
+
+/// Largest |x_i| of n doubles (0 for n = 0).
+inline double max_abs_entry(const double* x, std::size_t n) {
+  double m = 0;
+  for (std::size_t i = 0; i < n; ++i) m = std::max(m, std::abs(x[i]));
+  return m;
 }
 
 }  // namespace detail

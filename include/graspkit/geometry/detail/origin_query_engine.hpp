@@ -8,6 +8,7 @@
 #include <limits>
 #include <vector>
 
+#include "graspkit/geometry/detail/hull_input.hpp"
 #include "graspkit/geometry/detail/hull_linalg.hpp"
 
 #if defined(__SSE2__) && (defined(__x86_64__) || defined(__i386__))
@@ -74,6 +75,18 @@ class OriginQueryEngine {
     load_hull_points(points, pts_);
     hull_point_extent(pts_.data(), dim(), n_, &maxabs_, &radius_);
     used_.assign(static_cast<std::size_t>(n_), 0);
+  }
+
+  /// Scales the loaded points by the power of two 2^k that brings max |x_ij| into [1, 2)
+  /// when it lies outside the safe range (normalizing_exponent(), hull_input.hpp), and
+  /// measures their extent again; returns k (0: unchanged).
+  int normalize_scale() {
+    const int k = normalizing_exponent(maxabs_);
+    if (k != 0) {
+      scale_by_power_of_two(pts_.data(), pts_.size(), k);
+      hull_point_extent(pts_.data(), dim(), n_, &maxabs_, &radius_);
+    }
+    return k;
   }
 
   /// Affine rank by greedy pivoting (hull_linalg.hpp); pivots() gives rank + 1 point indices.
