@@ -132,6 +132,32 @@ TEST(ScaleInvariance, HullsOfNoisySurfaces) {
   check_hull_scales<double, Eigen::Dynamic>(line, kDoubleExponents, "1-D");
 }
 
+TEST(ScaleInvariance, UserAbsoluteTolerance) {
+  // A coarse absolute tolerance (it merges more) scales with the points.
+  std::mt19937 rng{4250};
+  const TestGrasp g = random_grasp(rng);
+  QuickhullOptions<double> o;
+  o.absolute_tolerance = 1e-6;
+  const ConvexHull<double, 6> ref = quickhull<double, 6>(g.wrenches, o);
+  ASSERT_EQ(ref.tolerance(), 1e-6);
+  OriginQueryOptions<double> oq;
+  oq.absolute_tolerance = 1e-6;
+  const auto qref = origin_query<double, 6>(g.wrenches, oq);
+  for (const int k : {-700, -100, 100, 700}) {
+    Matrix6X<double> q;
+    ASSERT_TRUE(exact_scaled(g.wrenches, k, &q));
+    QuickhullOptions<double> ok = o;
+    ok.absolute_tolerance = std::ldexp(o.absolute_tolerance, k);
+    expect_scaled_hull(ref, quickhull<double, 6>(q, ok), k, "2^" + std::to_string(k));
+    OriginQueryOptions<double> oqk = oq;
+    oqk.absolute_tolerance = std::ldexp(oq.absolute_tolerance, k);
+    const auto r = origin_query<double, 6>(q, oqk);
+    EXPECT_EQ(r.status, qref.status) << k;
+    expect_scaled_value(qref.margin_upper, r.margin_upper, k, "margin_upper");
+    expect_scaled_value(qref.tolerance, r.tolerance, k, "query tolerance");
+  }
+}
+
 TEST(ScaleInvariance, FloatHulls) {
   std::mt19937 rng{4243};
   for (int i = 0; i < 3; ++i) {
