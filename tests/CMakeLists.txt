@@ -130,4 +130,18 @@ if(NOT GRASPKIT_SANITIZE)
   endif()
   graspkit_own_target_flags(header_self_contained)
   add_test(NAME header_self_contained COMMAND header_self_contained)
+
+  # The public API compiles warning-free with Eigen as a plain -I include (pkg-config style),
+  # not only as CMake's -isystem: the include directories are given directly, without linking
+  # Eigen3::Eigen (GCC ignores -I for a directory that is also -isystem).
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    get_target_property(_gk_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+    add_executable(eigen_user_include build_checks/eigen_user_include.cpp)
+    target_include_directories(eigen_user_include PRIVATE ${PROJECT_SOURCE_DIR}/include
+                                                          ${_gk_eigen_inc})
+    target_compile_features(eigen_user_include PRIVATE cxx_std_17)
+    target_compile_options(eigen_user_include PRIVATE -O2 -Wall -Wextra -Werror)
+    target_link_libraries(eigen_user_include PRIVATE Threads::Threads)
+    add_test(NAME eigen_user_include COMMAND eigen_user_include)
+  endif()
 endif()

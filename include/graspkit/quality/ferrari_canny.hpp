@@ -95,8 +95,8 @@ void check_quality_options(const QualityOptions<Scalar>& o, const char* fn) {
 /// Rank of the affine hull of the columns of W: the number of singular values of the centred
 /// matrix above `tol`. The d × d triangular factor R of the N × d centred transpose A (RᵀR =
 /// AᵀA) is accumulated one row of A at a time by Givens rotations (a QR factorisation, as
-/// stable as Householder's) on A scaled to max |A_ij| = 1; the SVD of R gives the singular
-/// values. All storage has a fixed capacity (d ≤ kQualityMaxDim): no heap.
+/// stable as Householder's) on A scaled to max |A_ij| = 1; one-sided Jacobi on R gives the
+/// singular values. All storage has a fixed capacity (d ≤ kQualityMaxDim): no heap.
 template <typename Derived>
 int affine_rank(const Eigen::MatrixBase<Derived>& W, double tol) {
   constexpr int Dim = Derived::RowsAtCompileTime;
@@ -127,10 +127,11 @@ int affine_rank(const Eigen::MatrixBase<Derived>& W, double tol) {
       }
     }
   }
-  const Eigen::JacobiSVD<Eigen::Matrix<double, Dim, Dim, 0, kMax, kMax>> svd(R);
+  double sv[kHullMaxDim];
+  singular_values(R.data(), static_cast<int>(d), sv);  // (one-sided Jacobi, hull_linalg.hpp)
   int rank = 0;
-  for (Eigen::Index i = 0; i < svd.singularValues().size(); ++i)
-    if (svd.singularValues()(i) * s > tol) ++rank;
+  for (Eigen::Index i = 0; i < d; ++i)
+    if (sv[i] * s > tol) ++rank;
   return rank;
 }
 

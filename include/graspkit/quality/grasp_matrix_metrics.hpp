@@ -1,8 +1,9 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <Eigen/SVD>
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include "graspkit/core/error.hpp"
 
@@ -20,17 +21,55 @@ void check_grasp_matrix(const Eigen::MatrixBase<Derived>& G, const char* fn) {
   require_finite(G, fn, "G");
 }
 
-/// The `rows()` singular values of G in decreasing order (zero-padded when cols < rows).
+/// The `rows()` singular values of G in decreasing order (zero-padded when cols < rows), by
+/// one-sided Jacobi (Hestenes) on the k = min(rows, cols) rows or columns of G: plane rotations
+/// make them pairwise orthogonal to working precision, and their norms are the singular values
+/// (accurate to high relative precision, Demmel and Veselić 1992). Deterministic (fixed cyclic
+/// order, at most 64 sweeps). Own code rather than Eigen::JacobiSVD, whose dynamic-size
+/// instantiation makes GCC 12 report -Wmaybe-uninitialized inside Eigen at -O2 when Eigen is
+/// not a system include (see one_sided_jacobi() in geometry/detail/hull_linalg.hpp).
 template <typename Derived>
 Eigen::Matrix<typename Derived::Scalar, Eigen::Dynamic, 1> padded_singular_values(
     const Eigen::MatrixBase<Derived>& G) {
   using Scalar = typename Derived::Scalar;
-  const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> M = G.template cast<Scalar>();
-  Eigen::JacobiSVD<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>> svd(M);
+  using Mat = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  // k vectors of length m >= k whose Gram matrix has the nonzero singular values of G squared
+  const bool wide = G.cols() >= G.rows();
+  Mat A = wide ? Mat(G.transpose()) : Mat(G);
+  const Eigen::Index k = A.cols();
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> s =
       Eigen::Matrix<Scalar, Eigen::Dynamic, 1>::Zero(G.rows());
-  const Eigen::Index k = std::min(G.rows(), G.cols());
-  s.head(k) = svd.singularValues().head(k);
+  // scaled by a power of two to max |A_ij| ∈ [1, 2) (exact): no squared norm over- or underflows
+  const Scalar amax = A.cwiseAbs().maxCoeff();
+  if (!(amax > 0)) return s;
+  const int e = std::ilogb(amax);
+  A = A.unaryExpr([e](Scalar x) { return std::ldexp(x, -e); });
+  const Scalar eps = std::numeric_limits<Scalar>::epsilon();
+  for (int sweep = 0; sweep < 64; ++sweep) {
+    bool rotated = false;
+    for (Eigen::Index p = 0; p + 1 < k; ++p)
+      for (Eigen::Index q = p + 1; q < k; ++q) {
+        const Scalar alpha = A.col(p).squaredNorm(), beta = A.col(q).squaredNorm();
+        const Scalar gamma = A.col(p).dot(A.col(q));
+        if (!(std::abs(gamma) > eps * std::sqrt(alpha) * std::sqrt(beta))) continue;
+        rotated = true;
+        const Scalar zeta = (beta - alpha) / (2 * gamma);
+        const Scalar t = std::abs(zeta) > Scalar(1e30)
+                             ? Scalar(1) / (2 * zeta)
+                             : (zeta >= 0 ? Scalar(1) : Scalar(-1)) /
+                                   (std::abs(zeta) + std::sqrt(1 + zeta * zeta));
+        const Scalar c = 1 / std::sqrt(1 + t * t);
+        const Scalar sn = c * t;
+        for (Eigen::Index i = 0; i < A.rows(); ++i) {
+          const Scalar x = A(i, p), y = A(i, q);
+          A(i, p) = c * x - sn * y;
+          A(i, q) = sn * x + c * y;
+        }
+      }
+    if (!rotated) break;
+  }
+  for (Eigen::Index j = 0; j < k; ++j) s(j) = std::ldexp(A.col(j).norm(), e);
+  std::sort(s.data(), s.data() + k, [](Scalar a, Scalar b) { return a > b; });
   return s;
 }
 

@@ -1,7 +1,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -150,15 +149,95 @@ inline void givens_add_row(T* r, int d, T* row) {
   }
 }
 
-/// Right singular vector of the smallest singular value of the d x d matrix r (column-major).
+/// One-sided Jacobi (Hestenes) on the d x d matrix a (column-major, d <= kHullMaxDim,
+/// overwritten): plane rotations applied to pairs of columns of a, and accumulated in v (which
+/// receives d x d entries), until every pair of columns is orthogonal to working precision.
+/// On return a_in · V = a_out, whose column norms are the singular values of a_in; column j of
+/// V is the right singular vector of column j's norm. One-sided Jacobi is accurate in the sense
+/// of Demmel and Veselić (1992): it computes small singular values and their vectors to high
+/// relative accuracy. Deterministic: a fixed cyclic order, at most 64 sweeps.
+///
+/// Own code rather than Eigen::JacobiSVD: for a dynamic-size matrix (the long double fits of the
+/// hull merge, the quality rank test of an Eigen::Dynamic W) Eigen's SVD makes GCC 12 report
+/// -Wmaybe-uninitialized inside Eigen at -O2 when Eigen is not a system include (for example
+/// with `pkg-config --cflags eigen3`), which -Werror turns into an error in users' builds.
+template <typename T>
+inline void one_sided_jacobi(T* a, T* v, int d) {
+  for (int c = 0; c < d; ++c)
+    for (int i = 0; i < d; ++i) v[i + c * d] = i == c ? T(1) : T(0);
+  const T eps = std::numeric_limits<T>::epsilon();
+  for (int sweep = 0; sweep < 64; ++sweep) {
+    bool rotated = false;
+    for (int p = 0; p + 1 < d; ++p)
+      for (int q = p + 1; q < d; ++q) {
+        T* ap = a + p * d;
+        T* aq = a + q * d;
+        T alpha = 0, beta = 0, gamma = 0;
+        for (int i = 0; i < d; ++i) {
+          alpha += ap[i] * ap[i];
+          beta += aq[i] * aq[i];
+          gamma += ap[i] * aq[i];
+        }
+        if (!(std::abs(gamma) > eps * std::sqrt(alpha) * std::sqrt(beta))) continue;
+        rotated = true;
+        // the rotation by the smaller angle that makes columns p and q orthogonal
+        const T zeta = (beta - alpha) / (2 * gamma);
+        const T t = std::abs(zeta) > T(1e30) ? T(1) / (2 * zeta)
+                                             : (zeta >= 0 ? T(1) : T(-1)) /
+                                                   (std::abs(zeta) + std::sqrt(1 + zeta * zeta));
+        const T c = 1 / std::sqrt(1 + t * t);
+        const T s = c * t;
+        T* vp = v + p * d;
+        T* vq = v + q * d;
+        for (int i = 0; i < d; ++i) {
+          const T x = ap[i], y = aq[i];
+          ap[i] = c * x - s * y;
+          aq[i] = s * x + c * y;
+          const T vx = vp[i], vy = vq[i];
+          vp[i] = c * vx - s * vy;
+          vq[i] = s * vx + c * vy;
+        }
+      }
+    if (!rotated) break;
+  }
+}
+
+/// Singular values of the d x d matrix r (column-major, d <= kHullMaxDim) into sv (d entries,
+/// in no particular order) and their right singular vectors into v (d x d, column j for sv[j];
+/// unit up to rounding), by one_sided_jacobi().
+template <typename T>
+inline void jacobi_svd(const T* r, int d, T* sv, T* v) {
+  T a[kHullMaxDim * kHullMaxDim];
+  for (int i = 0; i < d * d; ++i) a[i] = r[i];
+  one_sided_jacobi(a, v, d);
+  for (int c = 0; c < d; ++c) {
+    T n2 = 0;
+    for (int i = 0; i < d; ++i) n2 += a[i + c * d] * a[i + c * d];
+    sv[c] = std::sqrt(n2);
+  }
+}
+
+/// Singular values of the d x d matrix r (d entries, in no particular order), by jacobi_svd().
+template <typename T>
+inline void singular_values(const T* r, int d, T* sv) {
+  T v[kHullMaxDim * kHullMaxDim];
+  jacobi_svd(r, d, sv, v);
+}
+
+/// Unit right singular vector of the smallest singular value of the d x d matrix r
+/// (column-major, d <= kHullMaxDim), by jacobi_svd().
 template <typename T>
 inline void smallest_right_singular_vector(const T* r, int d, T* out) {
-  using Mat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, 0, kHullMaxDim, kHullMaxDim>;
-  Mat m(d, d);
-  for (int c = 0; c < d; ++c)
-    for (int i = 0; i < d; ++i) m(i, c) = r[i + c * d];
-  Eigen::JacobiSVD<Mat> svd(m, Eigen::ComputeFullV);
-  for (int i = 0; i < d; ++i) out[i] = svd.matrixV()(i, d - 1);
+  T sv[kHullMaxDim];
+  T v[kHullMaxDim * kHullMaxDim];
+  jacobi_svd(r, d, sv, v);
+  int best = 0;
+  for (int c = 1; c < d; ++c)
+    if (sv[c] < sv[best]) best = c;
+  T vn = 0;
+  for (int i = 0; i < d; ++i) vn += v[i + best * d] * v[i + best * d];
+  vn = 1 / std::sqrt(vn);
+  for (int i = 0; i < d; ++i) out[i] = v[i + best * d] * vn;
 }
 
 /// Determinant of the d x d matrix a (column-major, overwritten) by Gaussian elimination with
