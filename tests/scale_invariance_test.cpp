@@ -44,6 +44,21 @@ bool exact_scaled(const Eigen::Matrix<Scalar, Rows, Eigen::Dynamic>& p, int k,
   return true;
 }
 
+/// Calls check(k, q, label) with q = 2^k·p for each exponent k of ks whose scaling is exact, and
+/// expects all but at most two of them to be exact (so that the property is really exercised).
+template <typename Scalar, int Rows, std::size_t K, typename Check>
+void for_each_exact_scaling(const Eigen::Matrix<Scalar, Rows, Eigen::Dynamic>& p,
+                            const int (&ks)[K], const std::string& what, Check&& check) {
+  int tested = 0;
+  for (const int k : ks) {
+    Eigen::Matrix<Scalar, Rows, Eigen::Dynamic> q;
+    if (!exact_scaled(p, k, &q)) continue;
+    ++tested;
+    check(k, q, what + " at 2^" + std::to_string(k));
+  }
+  EXPECT_GE(tested, static_cast<int>(K) - 2) << what << ": too few exact scalings";
+}
+
 /// a scaled by 2^k, compared bit for bit (skipped where the scaled value is not a normal number:
 /// then the true value is not representable, and b holds its rounding).
 template <typename Scalar>
@@ -91,17 +106,11 @@ void check_hull_scales(const Eigen::Matrix<Scalar, Dim, Eigen::Dynamic>& p, cons
                        const std::string& what) {
   const ConvexHull<Scalar, Dim> ref = quickhull<Scalar, Dim>(p);
   QuickhullWorkspace<Scalar, Dim> ws;  // the workspace path too (alternating scales)
-  int tested = 0;
-  for (const int k : ks) {
-    Eigen::Matrix<Scalar, Dim, Eigen::Dynamic> q;
-    if (!exact_scaled(p, k, &q)) continue;
-    ++tested;
-    const std::string w = what + " at 2^" + std::to_string(k);
+  for_each_exact_scaling(p, ks, what, [&](int k, const auto& q, const std::string& w) {
     expect_scaled_hull(ref, quickhull<Scalar, Dim>(q), k, w);
     expect_scaled_hull(ref, ws.compute(q), k, w + " (workspace)");
     expect_scaled_hull(ref, ws.compute(p), 0, w + " (workspace, unscaled again)");
-  }
-  EXPECT_GE(tested, static_cast<int>(K) - 2) << what << ": too few exact scalings";
+  });
 }
 
 TEST(ScaleInvariance, HullsOfGraspSets) {
@@ -194,16 +203,13 @@ void check_quality_scales(const Matrix6X<Scalar>& W, const int (&ks)[K], const s
     o.algorithm = alg;
     const FerrariCannyResult<Scalar> ref = ferrari_canny(W, o);
     const bool fc = is_force_closure(W, o);
-    for (const int k : ks) {
-      Matrix6X<Scalar> q;
-      if (!exact_scaled(W, k, &q)) continue;
-      const std::string w = what + " at 2^" + std::to_string(k) +
-                            (alg == QualityAlgorithm::kAuto ? " (auto)" : " (full hull)");
+    const std::string label = what + (alg == QualityAlgorithm::kAuto ? " (auto)" : " (full hull)");
+    for_each_exact_scaling(W, ks, label, [&](int k, const auto& q, const std::string& w) {
       expect_scaled_result(ref, ferrari_canny(q, o), k, w);
       expect_scaled_result(ref, qws.ferrari_canny(q, o), k, w + " (workspace)");
       EXPECT_EQ(is_force_closure(q, o), fc) << w;
       EXPECT_EQ(qws.is_force_closure(q, o), fc) << w << " (workspace)";
-    }
+    });
   }
 }
 
@@ -247,24 +253,23 @@ TEST(ScaleInvariance, OriginQuery) {
     o.early_exit = i % 2 == 1;
     o.threshold = 1e-3;
     const auto ref = origin_query<double, 6>(g.wrenches, o);
-    for (const int k : kDoubleExponents) {
-      Matrix6X<double> q;
-      if (!exact_scaled(g.wrenches, k, &q)) continue;
-      OriginQueryOptions<double> oq = o;
-      oq.threshold = std::ldexp(o.threshold, k);
-      const auto r = origin_query<double, 6>(q, oq);
-      const std::string w = g.description + " at 2^" + std::to_string(k);
-      EXPECT_EQ(r.status, ref.status) << w;
-      EXPECT_EQ(r.stop, ref.stop) << w;
-      EXPECT_EQ(r.exact, ref.exact) << w;
-      EXPECT_EQ(r.early_exit, ref.early_exit) << w;
-      EXPECT_EQ(r.affine_rank, ref.affine_rank) << w;
-      EXPECT_EQ(r.iterations, ref.iterations) << w;
-      EXPECT_TRUE(r.normal == ref.normal) << w;
-      expect_scaled_value(ref.margin_lower, r.margin_lower, k, w + ": margin_lower");
-      expect_scaled_value(ref.margin_upper, r.margin_upper, k, w + ": margin_upper");
-      expect_scaled_value(ref.tolerance, r.tolerance, k, w + ": tolerance");
-    }
+    for_each_exact_scaling(
+        g.wrenches, kDoubleExponents, g.description,
+        [&](int k, const auto& q, const std::string& w) {
+          OriginQueryOptions<double> oq = o;
+          oq.threshold = std::ldexp(o.threshold, k);
+          const auto r = origin_query<double, 6>(q, oq);
+          EXPECT_EQ(r.status, ref.status) << w;
+          EXPECT_EQ(r.stop, ref.stop) << w;
+          EXPECT_EQ(r.exact, ref.exact) << w;
+          EXPECT_EQ(r.early_exit, ref.early_exit) << w;
+          EXPECT_EQ(r.affine_rank, ref.affine_rank) << w;
+          EXPECT_EQ(r.iterations, ref.iterations) << w;
+          EXPECT_TRUE(r.normal == ref.normal) << w;
+          expect_scaled_value(ref.margin_lower, r.margin_lower, k, w + ": margin_lower");
+          expect_scaled_value(ref.margin_upper, r.margin_upper, k, w + ": margin_upper");
+          expect_scaled_value(ref.tolerance, r.tolerance, k, w + ": tolerance");
+        });
   }
 }
 
@@ -272,13 +277,8 @@ template <typename Scalar, int Dim, std::size_t K>
 void check_min_norm_scales(const Eigen::Matrix<Scalar, Dim, Eigen::Dynamic>& p, const int (&ks)[K],
                            const std::string& what) {
   const auto ref = min_norm_point(p);
-  int tested = 0;
-  for (const int k : ks) {
-    Eigen::Matrix<Scalar, Dim, Eigen::Dynamic> q;
-    if (!exact_scaled(p, k, &q)) continue;
-    ++tested;
+  for_each_exact_scaling(p, ks, what, [&](int k, const auto& q, const std::string& w) {
     const auto r = min_norm_point(q);
-    const std::string w = what + " at 2^" + std::to_string(k);
     EXPECT_EQ(r.support, ref.support) << w;
     EXPECT_EQ(r.weights, ref.weights) << w;
     EXPECT_EQ(r.iterations, ref.iterations) << w;
@@ -286,8 +286,7 @@ void check_min_norm_scales(const Eigen::Matrix<Scalar, Dim, Eigen::Dynamic>& p, 
     expect_scaled_value(ref.distance, r.distance, k, w + ": distance");
     for (Eigen::Index i = 0; i < p.rows(); ++i)
       expect_scaled_value(ref.point(i), r.point(i), k, w + ": point");
-  }
-  EXPECT_GE(tested, static_cast<int>(K) - 2) << what << ": too few exact scalings";
+  });
 }
 
 TEST(ScaleInvariance, MinNormPoint) {

@@ -383,11 +383,11 @@ class QuickhullWorkspace {
   /// invariant.
   template <typename S, int D>
   static void scale_hull(ConvexHull<S, D>& h, int e) {
-    for (Eigen::Index f = 0; f < h.offsets_.size(); ++f)
-      h.offsets_(f) = std::ldexp(h.offsets_(f), e);
+    detail::scale_by_power_of_two(h.offsets_.data(), static_cast<std::size_t>(h.offsets_.size()),
+                                  e);
+    detail::scale_by_power_of_two(h.origin_.data(), static_cast<std::size_t>(h.origin_.size()), e);
     h.tol_ = std::ldexp(h.tol_, e);
     h.volume_ = std::ldexp(h.volume_, e * h.dim_);
-    for (Eigen::Index i = 0; i < h.origin_.size(); ++i) h.origin_(i) = std::ldexp(h.origin_(i), e);
     if (h.subspace_) scale_hull(*h.subspace_, e);
   }
 

@@ -170,7 +170,7 @@ class QualityEvaluator {
     buffer_.resize(size);
     Eigen::Map<Mat>(buffer_.data(), d, n) = W.template cast<double>();
     scale_exponent_ = normalizing_exponent(max_abs_entry(buffer_.data(), size));
-    if (scale_exponent_ != 0) scale_by_power_of_two(buffer_.data(), size, scale_exponent_);
+    scale_by_power_of_two(buffer_.data(), size, scale_exponent_);
     return MatMap(buffer_.data(), d, n);
   }
 

@@ -6,6 +6,8 @@
 #include <limits>
 
 #include "graspkit/core/error.hpp"
+#include "graspkit/geometry/detail/hull_input.hpp"
+#include "graspkit/geometry/detail/hull_linalg.hpp"
 
 /// @file
 /// Grasp-matrix quality measures: the smallest singular value σ_min(G) (Li & Sastry 1988) and
@@ -22,12 +24,10 @@ void check_grasp_matrix(const Eigen::MatrixBase<Derived>& G, const char* fn) {
 }
 
 /// The `rows()` singular values of G in decreasing order (zero-padded when cols < rows), by
-/// one-sided Jacobi (Hestenes) on the k = min(rows, cols) rows or columns of G: plane rotations
-/// make them pairwise orthogonal to working precision, and their norms are the singular values
-/// (accurate to high relative precision, Demmel and Veselić 1992). Deterministic (fixed cyclic
-/// order, at most 64 sweeps). Own code rather than Eigen::JacobiSVD, whose dynamic-size
-/// instantiation makes GCC 12 report -Wmaybe-uninitialized inside Eigen at -O2 when Eigen is
-/// not a system include (see one_sided_jacobi() in geometry/detail/hull_linalg.hpp).
+/// one-sided Jacobi (detail::one_sided_jacobi, geometry/detail/hull_linalg.hpp) on the
+/// k = min(rows, cols) rows or columns of G: their norms after the rotations are the singular
+/// values. Not Eigen::JacobiSVD, whose dynamic-size instantiation makes GCC 12 warn inside
+/// Eigen for users who include it with -I (see one_sided_jacobi()).
 template <typename Derived>
 Eigen::Matrix<typename Derived::Scalar, Eigen::Dynamic, 1> padded_singular_values(
     const Eigen::MatrixBase<Derived>& G) {
@@ -43,31 +43,9 @@ Eigen::Matrix<typename Derived::Scalar, Eigen::Dynamic, 1> padded_singular_value
   const Scalar amax = A.cwiseAbs().maxCoeff();
   if (!(amax > 0)) return s;
   const int e = std::ilogb(amax);
-  A = A.unaryExpr([e](Scalar x) { return std::ldexp(x, -e); });
-  const Scalar eps = std::numeric_limits<Scalar>::epsilon();
-  for (int sweep = 0; sweep < 64; ++sweep) {
-    bool rotated = false;
-    for (Eigen::Index p = 0; p + 1 < k; ++p)
-      for (Eigen::Index q = p + 1; q < k; ++q) {
-        const Scalar alpha = A.col(p).squaredNorm(), beta = A.col(q).squaredNorm();
-        const Scalar gamma = A.col(p).dot(A.col(q));
-        if (!(std::abs(gamma) > eps * std::sqrt(alpha) * std::sqrt(beta))) continue;
-        rotated = true;
-        const Scalar zeta = (beta - alpha) / (2 * gamma);
-        const Scalar t = std::abs(zeta) > Scalar(1e30)
-                             ? Scalar(1) / (2 * zeta)
-                             : (zeta >= 0 ? Scalar(1) : Scalar(-1)) /
-                                   (std::abs(zeta) + std::sqrt(1 + zeta * zeta));
-        const Scalar c = 1 / std::sqrt(1 + t * t);
-        const Scalar sn = c * t;
-        for (Eigen::Index i = 0; i < A.rows(); ++i) {
-          const Scalar x = A(i, p), y = A(i, q);
-          A(i, p) = c * x - sn * y;
-          A(i, q) = sn * x + c * y;
-        }
-      }
-    if (!rotated) break;
-  }
+  detail::scale_by_power_of_two(A.data(), static_cast<std::size_t>(A.size()), -e);
+  detail::one_sided_jacobi(A.data(), static_cast<int>(A.rows()), static_cast<int>(k),
+                           static_cast<Scalar*>(nullptr));
   for (Eigen::Index j = 0; j < k; ++j) s(j) = std::ldexp(A.col(j).norm(), e);
   std::sort(s.data(), s.data() + k, [](Scalar a, Scalar b) { return a > b; });
   return s;

@@ -249,10 +249,9 @@ MinNormPointResult<Scalar, Dim> min_norm_point_impl(
   const int k = normalizing_exponent(static_cast<double>(points.cwiseAbs().maxCoeff()));
   if (k != 0) {
     Eigen::Matrix<Scalar, Dim, Eigen::Dynamic> scaled = points;
-    for (Eigen::Index i = 0; i < scaled.size(); ++i)
-      scaled.data()[i] = std::ldexp(scaled.data()[i], k);
+    scale_by_power_of_two(scaled.data(), static_cast<std::size_t>(scaled.size()), k);
     MinNormPointResult<Scalar, Dim> res = min_norm_point_impl<Scalar, Dim>(scaled, options);
-    for (Eigen::Index i = 0; i < res.point.size(); ++i) res.point(i) = std::ldexp(res.point(i), -k);
+    scale_by_power_of_two(res.point.data(), static_cast<std::size_t>(res.point.size()), -k);
     res.distance = std::ldexp(res.distance, -k);
     return res;
   }

@@ -77,19 +77,12 @@ template <typename D1, typename D2, typename D3, typename D4>
   // normal are scaled by a power of two first. That is exact, and the test below is homogeneous
   // in d and in each normal, so the verdict is unchanged, while no squared norm overflows or
   // underflows (which read contacts 1e200 m apart as coincident).
-  const auto normalize = [](Vec& u, Vec* v) {
-    double m = static_cast<double>(u.cwiseAbs().maxCoeff());
-    if (v) m = std::max(m, static_cast<double>(v->cwiseAbs().maxCoeff()));
-    const int k = detail::normalizing_exponent(m);
-    for (Eigen::Index i = 0; i < 3 && k != 0; ++i) {
-      u(i) = std::ldexp(u(i), k);
-      if (v) (*v)(i) = std::ldexp((*v)(i), k);
-    }
-    return k;
-  };
-  const int position_exponent = normalize(a, &b);
-  normalize(m1, nullptr);
-  normalize(m2, nullptr);
+  const auto max_abs = [](const Vec& u) { return static_cast<double>(u.cwiseAbs().maxCoeff()); };
+  const int position_exponent = detail::normalizing_exponent(std::max(max_abs(a), max_abs(b)));
+  detail::scale_by_power_of_two(a.data(), 3, position_exponent);
+  detail::scale_by_power_of_two(b.data(), 3, position_exponent);
+  detail::scale_by_power_of_two(m1.data(), 3, detail::normalizing_exponent(max_abs(m1)));
+  detail::scale_by_power_of_two(m2.data(), 3, detail::normalizing_exponent(max_abs(m2)));
   const Scalar n1_norm = m1.norm();
   const Scalar n2_norm = m2.norm();
   detail::require(n1_norm > 0, kFn, "n1 must be non-zero");

@@ -69,8 +69,11 @@ inline int normalizing_exponent(double maxabs) {
   return -e;
 }
 
-/// x_i ← 2^k · x_i for the n entries of x (exact unless a result is subnormal).
-inline void scale_by_power_of_two(double* x, std::size_t n, int k) {
+/// x_i ← 2^k · x_i for the n entries of x (float or double; exact unless a result is
+/// subnormal or out of range). Nothing to do for k = 0.
+template <typename T>
+inline void scale_by_power_of_two(T* x, std::size_t n, int k) {
+  if (k == 0) return;
   for (std::size_t i = 0; i < n; ++i) x[i] = std::ldexp(x[i], k);
 }
 

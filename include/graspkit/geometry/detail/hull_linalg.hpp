@@ -149,11 +149,12 @@ inline void givens_add_row(T* r, int d, T* row) {
   }
 }
 
-/// One-sided Jacobi (Hestenes) on the d x d matrix a (column-major, d <= kHullMaxDim,
-/// overwritten): plane rotations applied to pairs of columns of a, and accumulated in v (which
-/// receives d x d entries), until every pair of columns is orthogonal to working precision.
-/// On return a_in · V = a_out, whose column norms are the singular values of a_in; column j of
-/// V is the right singular vector of column j's norm. One-sided Jacobi is accurate in the sense
+/// One-sided Jacobi (Hestenes) on the m x k matrix a (column-major, leading dimension m,
+/// overwritten; m >= k for the k singular values of a): plane rotations applied to pairs of
+/// columns of a, and accumulated in v (k x k entries, or nullptr when the vectors are not
+/// needed), until every pair of columns is orthogonal to working precision. On return
+/// a_in · V = a_out, whose column norms are the singular values of a_in; column j of V is the
+/// right singular vector of column j's norm. One-sided Jacobi is accurate in the sense
 /// of Demmel and Veselić (1992): it computes small singular values and their vectors to high
 /// relative accuracy. Deterministic: a fixed cyclic order, at most 64 sweeps.
 ///
@@ -162,18 +163,19 @@ inline void givens_add_row(T* r, int d, T* row) {
 /// -Wmaybe-uninitialized inside Eigen at -O2 when Eigen is not a system include (for example
 /// with `pkg-config --cflags eigen3`), which -Werror turns into an error in users' builds.
 template <typename T>
-inline void one_sided_jacobi(T* a, T* v, int d) {
-  for (int c = 0; c < d; ++c)
-    for (int i = 0; i < d; ++i) v[i + c * d] = i == c ? T(1) : T(0);
+inline void one_sided_jacobi(T* a, int m, int k, T* v) {
+  if (v)
+    for (int c = 0; c < k; ++c)
+      for (int i = 0; i < k; ++i) v[i + c * k] = i == c ? T(1) : T(0);
   const T eps = std::numeric_limits<T>::epsilon();
   for (int sweep = 0; sweep < 64; ++sweep) {
     bool rotated = false;
-    for (int p = 0; p + 1 < d; ++p)
-      for (int q = p + 1; q < d; ++q) {
-        T* ap = a + p * d;
-        T* aq = a + q * d;
+    for (int p = 0; p + 1 < k; ++p)
+      for (int q = p + 1; q < k; ++q) {
+        T* ap = a + static_cast<std::ptrdiff_t>(p) * m;
+        T* aq = a + static_cast<std::ptrdiff_t>(q) * m;
         T alpha = 0, beta = 0, gamma = 0;
-        for (int i = 0; i < d; ++i) {
+        for (int i = 0; i < m; ++i) {
           alpha += ap[i] * ap[i];
           beta += aq[i] * aq[i];
           gamma += ap[i] * aq[i];
@@ -187,15 +189,18 @@ inline void one_sided_jacobi(T* a, T* v, int d) {
                                                    (std::abs(zeta) + std::sqrt(1 + zeta * zeta));
         const T c = 1 / std::sqrt(1 + t * t);
         const T s = c * t;
-        T* vp = v + p * d;
-        T* vq = v + q * d;
-        for (int i = 0; i < d; ++i) {
+        for (int i = 0; i < m; ++i) {
           const T x = ap[i], y = aq[i];
           ap[i] = c * x - s * y;
           aq[i] = s * x + c * y;
-          const T vx = vp[i], vy = vq[i];
-          vp[i] = c * vx - s * vy;
-          vq[i] = s * vx + c * vy;
+        }
+        if (!v) continue;
+        T* vp = v + p * k;
+        T* vq = v + q * k;
+        for (int i = 0; i < k; ++i) {
+          const T x = vp[i], y = vq[i];
+          vp[i] = c * x - s * y;
+          vq[i] = s * x + c * y;
         }
       }
     if (!rotated) break;
@@ -209,7 +214,7 @@ template <typename T>
 inline void jacobi_svd(const T* r, int d, T* sv, T* v) {
   T a[kHullMaxDim * kHullMaxDim];
   for (int i = 0; i < d * d; ++i) a[i] = r[i];
-  one_sided_jacobi(a, v, d);
+  one_sided_jacobi(a, d, d, v);
   for (int c = 0; c < d; ++c) {
     T n2 = 0;
     for (int i = 0; i < d; ++i) n2 += a[i + c * d] * a[i + c * d];
