@@ -104,6 +104,14 @@ void Eps_GraspkitQuickhullExact(benchmark::State& state) {
   eps_full_hull(state, exact);
 }
 
+// The exact facet structure (QuickhullOptions::exact_facets): exact construction, exactly
+// coplanar merge, exact vertex rule.
+void Eps_GraspkitQuickhullExactFacets(benchmark::State& state) {
+  graspkit::QuickhullOptions<double> exact;
+  exact.exact_facets = true;
+  eps_full_hull(state, exact);
+}
+
 void Eps_GraspkitFerrariCanny(benchmark::State& state) {
   const Case& c = wrench_case(state);
   for (auto _ : state) {
@@ -177,6 +185,7 @@ BENCHMARK(Eps_Qhull)->Apply(wrench_args);
 BENCHMARK(Eps_QhullTriangulated)->Apply(wrench_args);
 BENCHMARK(Eps_GraspkitQuickhull)->Apply(wrench_args);
 BENCHMARK(Eps_GraspkitQuickhullExact)->Apply(wrench_args);
+BENCHMARK(Eps_GraspkitQuickhullExactFacets)->Apply(wrench_args);
 BENCHMARK(Eps_GraspkitOriginQuery)->Apply(wrench_args);
 BENCHMARK(Eps_GraspkitOriginQueryVerdict)->Apply(wrench_args);
 BENCHMARK(Eps_GraspkitFerrariCanny)->Apply(wrench_args);
@@ -313,6 +322,15 @@ void HullNoisyNd_GraspkitFixedDim(benchmark::State& state) {
 BENCHMARK(HullNoisyNd_Qhull)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK(HullNoisyNd_Graspkit)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK(HullNoisyNd_GraspkitFixedDim)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+
+void HullNoisyNd_GraspkitExactFacets(benchmark::State& state) {
+  const CaseNd& c = case_nd(state);
+  graspkit::QuickhullWorkspace<double, Eigen::Dynamic> ws;
+  graspkit::QuickhullOptions<double> exact;
+  exact.exact_facets = true;
+  time_hull(state, [&] { return ws.compute(c.p, exact).num_facets(); });
+}
+BENCHMARK(HullNoisyNd_GraspkitExactFacets)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
 // --- 3-D hulls of real meshes (../shared/meshes; skipped when absent) -------------------------
 

@@ -30,7 +30,7 @@ graspkit_own_target_flags(graspkit_test_instances)
 graspkit_test_opt_level(graspkit_test_instances)
 # The non-template helpers of tests/support (hull checker, differential drivers), compiled once
 # instead of in every test that includes their headers; linked by every test.
-add_library(graspkit_test_support STATIC support/test_support.cpp)
+add_library(graspkit_test_support STATIC support/test_support.cpp support/exact_hull_checker.cpp)
 target_include_directories(graspkit_test_support PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspkit_test_support PRIVATE graspkit::graspkit GTest::gtest GTest::gmock
                       Qhull::qhull_r)

@@ -1,19 +1,23 @@
 // Counts the hull checker's errors over fixed families of hard inputs, for work on the merged
 // facet structure (docs/known_hull_bugs.md, docs/quickhull.md step 7). Not a test: it asserts
 // nothing and prints counts. Built only with -DGRASPKIT_BUILD_DIAGNOSTICS=ON:
-//   build/<dir>/tests/hull_structure_report [noisy|float|b7|all]
+//   build/<dir>/tests/hull_structure_report [noisy|float|b7|all|exact]
 //  - noisy: near_coplanar_points (cube surfaces, noise 1e-13 ≈ 3 tol) in 4-D–6-D;
 //  - float: quickhull<float, 6> of six seeded random grasp streams (25 grasps each);
 //  - b7:    quickhull<double, 6> of float-rounded grasps, seeds 8128–8133 (40 each).
 // Errors are counted by kind (ridge in 0 / 2 neighbours, coplanar neighbours, ...).
+// exact: the same three families with QuickhullOptions::exact_facets, judged by the exact
+// checker (support/exact_hull_checker.hpp); prints the number of failing sets.
 
 #include <cstdio>
 #include <map>
 #include <random>
 #include <sstream>
 #include <string>
+#include <tuple>
 
 #include "graspkit/geometry/quickhull.hpp"
+#include "support/exact_hull_checker.hpp"
 #include "support/hull_checker.hpp"
 #include "support/point_sets.hpp"
 #include "support/quickhull_diff.hpp"
@@ -110,6 +114,44 @@ void grasp_family(const char* family, unsigned seed0, int count, bool in_float) 
   report(family, sets, failing, errors);
 }
 
+/// The three families with exact facets, against the exact checker.
+void exact_families() {
+  graspkit::QuickhullOptions<double> od;
+  od.exact_facets = true;
+  graspkit::QuickhullOptions<float> of;
+  of.exact_facets = true;
+  int sets = 0, failing = 0;
+  const auto judge = [&](const Eigen::MatrixXd& p, const auto& hull, const std::string& what) {
+    if (hull.status() != HullStatus::kOk) return;
+    ++sets;
+    const auto r = graspkit::test::check_exact_hull_object(p, hull);
+    if (!r) {
+      ++failing;
+      std::printf("  %s: %s\n", what.c_str(), r.message());
+    }
+  };
+  for (const auto& [dim, n, seed] :
+       {std::tuple{4, 200, 1u}, std::tuple{4, 1000, 3u}, std::tuple{5, 100, 1u},
+        std::tuple{5, 300, 3u}, std::tuple{6, 120, 3u}}) {
+    std::mt19937 rng(seed);
+    const Eigen::MatrixXd p = graspkit::test::near_coplanar_points(dim, n, rng, 1e-13);
+    judge(p, graspkit::quickhull<double, Eigen::Dynamic>(p, od), "noisy " + std::to_string(dim));
+  }
+  for (unsigned seed = 8128; seed < 8135; ++seed) {
+    std::mt19937 rng{seed};
+    for (int i = 0; i < 40; ++i) {
+      const auto g = graspkit::test::random_grasp(rng);
+      const Eigen::Matrix<float, 6, Eigen::Dynamic> wf = g.wrenches.cast<float>();
+      const Eigen::MatrixXd wd = wf.cast<double>();
+      const std::string what = "seed " + std::to_string(seed) + " #" + std::to_string(i);
+      if (seed < 8134) judge(wd, graspkit::quickhull<double, 6>(wd, od), what + " (B7)");
+      if (seed > 8128 && i < 25)
+        judge(wd, graspkit::quickhull<float, 6>(wf, of), what + " (float)");
+    }
+  }
+  std::printf("exact facets: %d of %d sets fail the exact checker\n", failing, sets);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -118,5 +160,6 @@ int main(int argc, char** argv) {
   if (what == "float" || what == "all") grasp_family("float grasp hulls", 8129, 25, true);
   if (what == "b7" || what == "all")
     grasp_family("double hulls of float-rounded grasps (B7)", 8128, 40, false);
+  if (what == "exact") exact_families();
   return 0;
 }

@@ -59,6 +59,16 @@ struct QuickhullOptions {
   /// on near-degenerate sets (grasp wrench sets), whose exact triangulation has many more
   /// simplices. 3-D hulls are always exact; 2-D hulls never need it.
   bool exact_construction = false;
+  /// Report the exact facets of the hull of the input points (docs/quickhull.md, "Exact
+  /// facets"): the simplicial hull is built with exact orientation signs (as with
+  /// exact_construction, and in 2-D too), simplices are merged only where they are exactly
+  /// coplanar, and a facet's vertices are the points on its hyperplane that are vertices of
+  /// the exact hull. The structure (facets, vertex lists, adjacency) is then that of the
+  /// exact polytope, which the tolerance-based merge cannot guarantee on near-degenerate
+  /// input; facets that are coplanar only within tol stay apart. The tolerance still decides
+  /// the affine rank (input flat within tol is kLowerDimensional) and the subspace hull.
+  /// merge_coplanar is ignored. As slow as exact_construction on near-degenerate sets.
+  bool exact_facets = false;
 };
 
 template <typename Scalar, int Dim>
@@ -465,9 +475,13 @@ class QuickhullWorkspace {
     // 1. merge coplanar neighbours: region growing bounded by seed planes (an exact 3-D hull
     //    and d >= 4), or the pairwise merge of coplanar neighbours (2-D)
     const bool exact = engine_.exact();
-    const bool seeded = options.merge_coplanar && (exact || d >= 4);
+    // exact facets: only exactly coplanar simplices are joined (docs/quickhull.md, "Exact
+    // facets"); the options ask for it and the simplicial hull is exact
+    const bool exact_facets = options.exact_facets && exact;
+    const bool seeded = !exact_facets && options.merge_coplanar && (exact || d >= 4);
     if (seeded) group_by_seed_planes(d, tol, exact);
-    if (options.merge_coplanar && !seeded) {
+    if (exact_facets) join_exactly_coplanar(d);
+    if (options.merge_coplanar && !seeded && !exact_facets) {
       for (int a = 0; a < s; ++a) {
         const int f = simp_[a];
         const int* nb = engine_.fnbrs(f);
@@ -561,6 +575,9 @@ class QuickhullWorkspace {
           // and every vertex of the group within tol
           const Real* ns = snormal_.data() + static_cast<std::size_t>(seed) * d;
           for (int i = 0; i < d; ++i) nrm[i] = ns[i];
+        } else if (exact_facets) {
+          // an exact facet: the hyperplane through its seed simplex (exactly independent)
+          exact_facet_normal(simp_[seed], d, nrm);
         } else if (exact || (m == d && split_[static_cast<std::size_t>(gsimp_[group_begin_[g]])])) {
           // an exact hull's group, or a simplex split off a non-coplanar group (below): the
           // engine plane, which holds every point within tol, not the plane through its
@@ -575,18 +592,9 @@ class QuickhullWorkspace {
             select_subset(gv, m, d, sub);
           }
           // double QR when the subset is well conditioned, long double otherwise
-          Real ad[detail::kHullMaxDim * detail::kHullMaxDim];
           Real nd[detail::kHullMaxDim];
-          const Real* x0 = engine_.point(sub[0]);
           Real emax = 0;
-          for (int k = 1; k < d; ++k) {
-            const Real* xk = engine_.point(sub[k]);
-            for (int i = 0; i < d; ++i) {
-              ad[(k - 1) * d + i] = xk[i] - x0[i];
-              emax = std::max(emax, std::abs(ad[(k - 1) * d + i]));
-            }
-          }
-          const Real rmin = detail::householder_null_vector(ad, d, nd);
+          const Real rmin = edge_null_vector(sub, d, nd, &emax);
           // vertices within ~tol of a (d-2)-flat: a sliver or fold fragment, not a true facet
           if (!(rmin > 2 * tol)) gflat_[static_cast<std::size_t>(g)] = 1;
           // a sliver subset: the double normal is off by ~eps·emax/rmin; refine it in
@@ -598,7 +606,7 @@ class QuickhullWorkspace {
         LD lo = 0, hi = 0;
         long_double_spread(gv, m, d, nrm, &lo, &hi);
         bool refit = false;
-        if (!seeded && m > d && hi - lo > static_cast<LD>(tol) / 4) {
+        if (!seeded && !exact_facets && m > d && hi - lo > static_cast<LD>(tol) / 4) {
           refit = true;
           least_squares_normal(gv, m, d, nrm);
           long_double_spread(gv, m, d, nrm, &lo, &hi);
@@ -650,7 +658,9 @@ class QuickhullWorkspace {
         const int count = vbegin_[v + 1] - vbegin_[v];
         if (count == 0) continue;
         bool extreme = count >= d;
-        if (extreme && d >= 4) {
+        if (extreme && exact_facets) {
+          extreme = exact_vertex(v, vbegin_[v], vbegin_[v + 1]);
+        } else if (extreme && d >= 4) {
           extreme = normals_span(vbegin_[v], vbegin_[v + 1], d, span_tol);
           span_dropped = span_dropped || !extreme;
         }
@@ -663,7 +673,7 @@ class QuickhullWorkspace {
       //    of a true facet that the coplanar-neighbour merge could not reach (a fold of the
       //    triangulation, or a piece cut off by slivers). It joins a group incident to its
       //    vertices whose plane contains all of them; then steps 2-5 are redone.
-      if (!options.merge_coplanar || pass >= 4) break;
+      if (!options.merge_coplanar || exact_facets || pass >= 4) break;
       bool merged = false;
       // Adjacent groups whose seeds carry the same plane bit for bit (a plane inherited
       // across a horizon, step 3) lie on one hyperplane: one facet, even where the growth
@@ -748,11 +758,13 @@ class QuickhullWorkspace {
             // An exact triangulation of a near-degenerate set has sliver simplices whose
             // ridges are flat within tol; two facets that meet only in such a ridge meet in a
             // lower-dimensional face, and are not neighbours.
-            if (exact && d >= 4 && !ridge_spans(simp_[gsimp_[t]], k, d, tol)) continue;
+            // (Exact facets meet in exact ridges: kept.)
+            if (exact && !exact_facets && d >= 4 && !ridge_spans(simp_[gsimp_[t]], k, d, tol))
+              continue;
             // Facets whose extreme vertices share fewer than d - 1 points cannot share a
             // ridge (their common simplex ridge lost vertices to step 5 on noisy input).
             // Symmetric, and never true of a hull whose facets meet in ridges.
-            if (any_redundant && ridge_lost_vertex(simp_[gsimp_[t]], k) &&
+            if (!exact_facets && any_redundant && ridge_lost_vertex(simp_[gsimp_[t]], k) &&
                 !share_at_least(hull_.facet_vertices_[g], hull_.facet_vertices_[gb], d - 1))
               continue;
             gmark_[gb] = g;
@@ -768,6 +780,125 @@ class QuickhullWorkspace {
     Real vol = oriented_volume(d, c, seeded && d >= 4, exact);
     if (!(vol >= 0)) vol = facet_cone_volume(num_groups, d, c, tol, seeded, exact, options);
     hull_.volume_ = static_cast<Scalar>(vol);
+  }
+
+  /// Step 1 for exact facets: joins adjacent simplices of the exact simplicial hull whose
+  /// opposite vertex lies exactly on the other's hyperplane (exact orientation sign 0). The
+  /// groups are the exact facets: a facet of the exact polytope is triangulated by simplices
+  /// connected through ridges inside it.
+  void join_exactly_coplanar(int d) {
+    const int s = static_cast<int>(simp_.size());
+    for (int a = 0; a < s; ++a) {
+      const int f = simp_[a];
+      const int* nb = engine_.fnbrs(f);
+      for (int k = 0; k < d; ++k) {
+        const int g = nb[k];
+        const int b = loc_[g];
+        if (b <= a) continue;
+        const int l = ridge_slot(g, f);
+        if (engine_.orient_facet(f, engine_.point(engine_.fverts(g)[l])) != 0) continue;
+        const int ra = find(a), rb = find(b);
+        if (ra != rb) parent_[std::max(ra, rb)] = std::min(ra, rb);
+        mark_fold(a, k, b, l, d);
+      }
+    }
+  }
+
+  /// Double Householder null vector `nd` of the edge matrix [x_k − x_0] of the d points `v`;
+  /// returns min |R_jj| and sets *emax to the largest |edge coordinate|.
+  Real edge_null_vector(const int* v, int d, Real* nd, Real* emax) const {
+    Real ad[detail::kHullMaxDim * detail::kHullMaxDim];
+    const Real* x0 = engine_.point(v[0]);
+    *emax = 0;
+    for (int k = 1; k < d; ++k) {
+      const Real* xk = engine_.point(v[k]);
+      for (int i = 0; i < d; ++i) {
+        ad[(k - 1) * d + i] = xk[i] - x0[i];
+        *emax = std::max(*emax, std::abs(ad[(k - 1) * d + i]));
+      }
+    }
+    return detail::householder_null_vector(ad, d, nd);
+  }
+
+  /// Unit normal of the hyperplane through the vertices of engine facet f of an exact build,
+  /// accurate to a few ulps: the double Householder null vector of the edge matrix when
+  /// min |R_jj| > 0.1 of the largest edge coordinate, refined in double-double
+  /// (accurate_null_vector()) down to 1e-13 of it, and below that (a simplex flat at the rounding
+  /// level of its differences, which only exact signs resolve) the exact cofactors
+  /// (exact_normal()). A subset of a facet's vertices chosen in floating point could be exactly
+  /// dependent there. (The double null vector alone was off by 1.2e-13 over a B7 hull at min |R_jj|
+  /// = 2e-3 of the edges.)
+  void exact_facet_normal(int f, int d, long double* nrm) {
+    const int* v = engine_.fverts(f);
+    Real nd[detail::kHullMaxDim];
+    Real emax = 0;
+    const Real rmin = edge_null_vector(v, d, nd, &emax);
+    if (!(rmin > Real(1e-13) * emax)) {
+      exact_normal(f, d, nrm);
+      return;
+    }
+    // (well conditioned: the double normal is within ~eps·emax/rmin <= 10 eps already)
+    if (!(rmin > Real(0.1) * emax) &&
+        !detail::accurate_null_vector(engine_.points_data(), d, v, nd)) {
+      exact_normal(f, d, nrm);
+      return;
+    }
+    for (int i = 0; i < d; ++i) nrm[i] = nd[i];
+  }
+
+  /// Unit normal of the exact hyperplane through the vertices of engine facet f: the
+  /// cofactors of the last row of the orientation determinant (exact expansions), each summed
+  /// to long double, then normalised. Accurate to rounding even for the thinnest exact facet,
+  /// where a plane fitted to the rounded vertex differences is not.
+  void exact_normal(int f, int d, long double* nrm) {
+    const double* c = engine_.cached_cofactors(f);  // (the engine's, where it has them)
+    if (!c) {
+      const Real* rows[detail::kHullMaxDim + 1] = {};
+      const int* v = engine_.fverts(f);
+      for (int k = 0; k < d; ++k) rows[k] = engine_.point(v[k]);
+      epool_.clear();
+      eorient_.cofactors(d, rows, &epool_);
+      c = epool_.data();
+    }
+    const double* e = c + d + 1;
+    long double big = 0;
+    for (int j = 0; j < d; ++j) {
+      const int m = static_cast<int>(c[j]);
+      long double sum = 0;  // nonoverlapping components, smallest first
+      for (int i = 0; i < m; ++i) sum += static_cast<long double>(e[i]);
+      e += m;
+      nrm[j] = sum;
+      big = std::max(big, std::abs(sum));
+    }
+    long double nn = 0;
+    for (int j = 0; j < d; ++j) {
+      nrm[j] /= big;
+      nn += nrm[j] * nrm[j];
+    }
+    nn = 1 / std::sqrt(nn);
+    for (int j = 0; j < d; ++j) nrm[j] *= nn;
+  }
+
+  /// Step 5 for exact facets: whether vertex v (incident groups incid_[t..u)) is a vertex of
+  /// the exact polytope. v lies in the relative interior of the face F where its incident
+  /// facets meet; F is a point (v is a vertex) unless F has another vertex, and F's vertices
+  /// are in the vertex list of every facet containing F. So v is a vertex iff no other point
+  /// is in the vertex lists of all its incident groups (exact, combinatorial).
+  bool exact_vertex(int v, int t, int u) {
+    const int g0 = incid_[static_cast<std::size_t>(t)];
+    common_.clear();
+    for (int q = gvbegin_[g0]; q < gvbegin_[g0 + 1]; ++q)
+      if (gv_[q] != v) common_.push_back(gv_[q]);
+    for (int i = t + 1; i < u && !common_.empty(); ++i) {
+      const int g = incid_[static_cast<std::size_t>(i)];
+      const int* b = gv_.data() + gvbegin_[g];
+      const int* e = gv_.data() + gvbegin_[g + 1];
+      std::size_t keep = 0;
+      for (const int w : common_)
+        if (std::binary_search(b, e, w)) common_[keep++] = w;
+      common_.resize(keep);
+    }
+    return common_.empty();
   }
 
   /// Unit normal of the least-squares plane of the m points idx (long double): the smallest
@@ -1718,6 +1849,9 @@ class QuickhullWorkspace {
   std::vector<Real> span_edges_;       // points_span: edge vectors
   std::vector<char> span_used_;        // points_span: edges taken
   std::vector<int> span_idx_;          // step 6b: a group's extreme vertices
+  std::vector<int> common_;            // exact_vertex(): points on all of a vertex's facets
+  detail::ExactOrientation eorient_;   // exact_normal()
+  std::vector<double> epool_;          // exact_normal(): cofactor expansions
   std::vector<int> cand_;              // merge_overlapping: the groups joining a group
   std::vector<std::pair<int, int>> tried_, failed_;  // merge_overlapping: root pairs that
                                                      // did not fit (all passes, this pass)
@@ -1774,10 +1908,11 @@ void QuickhullWorkspace<Scalar, Dim>::run(const QuickhullOptions<Scalar>& option
     // collapsed (bug B10), or when the options ask for it.
     // (exact d-D signs need products of d coordinate differences that do not overflow)
     bool exact = false;
-    bool may_build_exact = d >= 4 && maxabs <= std::ldexp(Real(1), detail::kSafeScaleExponent);
+    bool may_build_exact = (d >= 4 || (d == 2 && options.exact_facets)) &&
+                           maxabs <= std::ldexp(Real(1), detail::kSafeScaleExponent);
     if (d == 3) {
       exact = engine_.build_exact3(tol);
-    } else if (may_build_exact && options.exact_construction) {
+    } else if (may_build_exact && (options.exact_construction || options.exact_facets)) {
       exact = engine_.build_exact(tol);
       if (!exact) engine_.compute_rank(tol);  // (resets the pivots for the build below)
       may_build_exact = false;                // it failed: do not retry it below

@@ -48,6 +48,16 @@ class QuickhullEngine {
   /// True if the last build was an exact construction (build_exact3, build_exact) and it
   /// succeeded.
   bool exact() const { return exact_; }
+  /// Exact builds: the bound on the error of facet f's double plane distance over the points'
+  /// diameter (exact_plane(), exact_plane_nd()).
+  Real fbound(int f) const { return fbound_[static_cast<std::size_t>(f)]; }
+  /// Exact builds: the cofactor expansions of facet f (ExactOrientation::cofactors() layout),
+  /// computed at its first exact orientation test, or nullptr if it had none.
+  const double* cached_cofactors(int f) const {
+    const std::size_t u = static_cast<std::size_t>(f);
+    if (u >= fcof_.size() || fcof_[u] == kNoCofactors) return nullptr;
+    return cofpool_.data() + fcof_[u];
+  }
   /// With `on`, build() gives up (exhausted()) instead of making a merged insertion
   /// (add_point_merged). The workspace sets it in 4-D and up, where the exact construction
   /// can take over: no grasp wrench set measured needed a merged insertion, while noisy
