@@ -66,8 +66,10 @@ struct QuickhullOptions {
   /// the exact hull. The structure (facets, vertex lists, adjacency) is then that of the
   /// exact polytope, which the tolerance-based merge cannot guarantee on near-degenerate
   /// input; facets that are coplanar only within tol stay apart. The tolerance still decides
-  /// the affine rank (input flat within tol is kLowerDimensional) and the subspace hull.
-  /// merge_coplanar is ignored. As slow as exact_construction on near-degenerate sets.
+  /// the affine rank (input flat within tol is kLowerDimensional); the subspace hull is built
+  /// the same way from the projected (rounded) coordinates. merge_coplanar is ignored. Should
+  /// the exact construction return false (exact signs rule it out), the tolerance-merged hull
+  /// is returned. About 1.6x the cost of exact_construction on grasp wrench sets.
   bool exact_facets = false;
 };
 
