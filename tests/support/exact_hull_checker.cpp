@@ -109,6 +109,7 @@ std::vector<int> greedy_basis(const Eigen::MatrixXd& p, const std::vector<int>& 
   std::vector<std::vector<int>> on(static_cast<std::size_t>(nf));  // points exactly on H_f
   std::vector<char> good(static_cast<std::size_t>(nf), 0);
   std::vector<double> pool;
+  std::vector<int> sign(static_cast<std::size_t>(n));  // of each point against one H_f
   for (int f = 0; f < nf; ++f) {
     const auto& v = facet_vertices[f];
     bool ok = static_cast<int>(v.size()) >= d && std::is_sorted(v.begin(), v.end()) &&
@@ -125,7 +126,6 @@ std::vector<int> greedy_basis(const Eigen::MatrixXd& p, const std::vector<int>& 
     for (int k = 0; k < d; ++k) brows[k] = points.col(basis[f][static_cast<std::size_t>(k)]).data();
     pool.clear();
     eo.cofactors(d, brows, &pool);
-    std::vector<int> sign(static_cast<std::size_t>(n));
     int s_in = 0;
     for (int x = 0; x < n; ++x) {
       brows[d] = points.col(x).data();

@@ -482,32 +482,23 @@ class QuickhullWorkspace {
     const bool exact_facets = options.exact_facets && exact;
     const bool seeded = !exact_facets && options.merge_coplanar && (exact || d >= 4);
     if (seeded) group_by_seed_planes(d, tol, exact);
-    if (exact_facets) join_exactly_coplanar(d);
-    if (options.merge_coplanar && !seeded && !exact_facets) {
-      for (int a = 0; a < s; ++a) {
-        const int f = simp_[a];
-        const int* nb = engine_.fnbrs(f);
-        for (int k = 0; k < d; ++k) {
-          const int g = nb[k];
-          const int b = loc_[g];
-          if (b <= a) continue;
-          const int l = ridge_slot(g, f);
-          const Real da = engine_.distance(g, engine_.point(engine_.fverts(f)[k]));
-          const Real db = engine_.distance(f, engine_.point(engine_.fverts(g)[l]));
-          bool coplanar = std::abs(da) <= tol && std::abs(db) <= tol;
-          if (!coplanar) {
-            // nearly parallel planes: decide on the d+1 points with a well-conditioned plane
-            Real cosang = 0;
-            for (int i = 0; i < d; ++i) cosang += engine_.fnormal(f)[i] * engine_.fnormal(g)[i];
-            if (cosang > 1 - 1e-6) coplanar = pair_coplanar(f, k, g, l, d, tol);
-          }
-          if (coplanar) {
-            const int ra = find(a), rb = find(b);
-            if (ra != rb) parent_[std::max(ra, rb)] = std::min(ra, rb);
-            mark_fold(a, k, b, l, d);
-          }
-        }
-      }
+    if (exact_facets) {
+      // exactly coplanar: the opposite vertex lies on the other's hyperplane (exact sign 0).
+      // A facet of the exact polytope is triangulated by simplices connected through ridges
+      // inside it, so the groups are the exact facets.
+      join_adjacent_simplices(d, [&](int f, int, int g, int l) {
+        return engine_.orient_facet(f, engine_.point(engine_.fverts(g)[l])) == 0;
+      });
+    } else if (options.merge_coplanar && !seeded) {
+      join_adjacent_simplices(d, [&](int f, int k, int g, int l) {
+        const Real da = engine_.distance(g, engine_.point(engine_.fverts(f)[k]));
+        const Real db = engine_.distance(f, engine_.point(engine_.fverts(g)[l]));
+        if (std::abs(da) <= tol && std::abs(db) <= tol) return true;
+        // nearly parallel planes: decide on the d+1 points with a well-conditioned plane
+        Real cosang = 0;
+        for (int i = 0; i < d; ++i) cosang += engine_.fnormal(f)[i] * engine_.fnormal(g)[i];
+        return cosang > 1 - 1e-6 && pair_coplanar(f, k, g, l, d, tol);
+      });
     }
     const Real* c = engine_.interior();
     Real maxabs = 0, radius = 0;
@@ -784,11 +775,11 @@ class QuickhullWorkspace {
     hull_.volume_ = static_cast<Scalar>(vol);
   }
 
-  /// Step 1 for exact facets: joins adjacent simplices of the exact simplicial hull whose
-  /// opposite vertex lies exactly on the other's hyperplane (exact orientation sign 0). The
-  /// groups are the exact facets: a facet of the exact polytope is triangulated by simplices
-  /// connected through ridges inside it.
-  void join_exactly_coplanar(int d) {
+  /// Step 1 by pairs: unions (smaller root wins) every two adjacent simplices, each pair once,
+  /// for which `coplanar(f, k, g, l)` holds: engine facets f and g, g across f's slot k and f
+  /// across g's slot l. Joined pairs are checked for folds (mark_fold).
+  template <typename Coplanar>
+  void join_adjacent_simplices(int d, Coplanar&& coplanar) {
     const int s = static_cast<int>(simp_.size());
     for (int a = 0; a < s; ++a) {
       const int f = simp_[a];
@@ -798,7 +789,7 @@ class QuickhullWorkspace {
         const int b = loc_[g];
         if (b <= a) continue;
         const int l = ridge_slot(g, f);
-        if (engine_.orient_facet(f, engine_.point(engine_.fverts(g)[l])) != 0) continue;
+        if (!coplanar(f, k, g, l)) continue;
         const int ra = find(a), rb = find(b);
         if (ra != rb) parent_[std::max(ra, rb)] = std::min(ra, rb);
         mark_fold(a, k, b, l, d);
@@ -823,13 +814,13 @@ class QuickhullWorkspace {
   }
 
   /// Unit normal of the hyperplane through the vertices of engine facet f of an exact build,
-  /// accurate to a few ulps: the double Householder null vector of the edge matrix when
-  /// min |R_jj| > 0.1 of the largest edge coordinate, refined in double-double
-  /// (accurate_null_vector()) down to 1e-13 of it, and below that (a simplex flat at the rounding
+  /// accurate to a few ulps. The double Householder null vector of the edge matrix where
+  /// min |R_jj| > 0.1 of the largest edge coordinate; refined in double-double
+  /// (accurate_null_vector()) down to 1e-13 of it; below that (a simplex flat at the rounding
   /// level of its differences, which only exact signs resolve) the exact cofactors
-  /// (exact_normal()). A subset of a facet's vertices chosen in floating point could be exactly
-  /// dependent there. (The double null vector alone was off by 1.2e-13 over a B7 hull at min |R_jj|
-  /// = 2e-3 of the edges.)
+  /// (exact_normal()). The seed simplex, not a subset of the facet's vertices chosen in
+  /// floating point, which could be exactly dependent. (Unrefined, the double null vector was
+  /// off by 1.2e-13 over a B7 hull at min |R_jj| = 2e-3 of the edges.)
   void exact_facet_normal(int f, int d, long double* nrm) {
     const int* v = engine_.fverts(f);
     Real nd[detail::kHullMaxDim];
@@ -853,15 +844,7 @@ class QuickhullWorkspace {
   /// to long double, then normalised. Accurate to rounding even for the thinnest exact facet,
   /// where a plane fitted to the rounded vertex differences is not.
   void exact_normal(int f, int d, long double* nrm) {
-    const double* c = engine_.cached_cofactors(f);  // (the engine's, where it has them)
-    if (!c) {
-      const Real* rows[detail::kHullMaxDim + 1] = {};
-      const int* v = engine_.fverts(f);
-      for (int k = 0; k < d; ++k) rows[k] = engine_.point(v[k]);
-      epool_.clear();
-      eorient_.cofactors(d, rows, &epool_);
-      c = epool_.data();
-    }
+    const double* c = engine_.facet_cofactors(f);
     const double* e = c + d + 1;
     long double big = 0;
     for (int j = 0; j < d; ++j) {
@@ -1852,8 +1835,6 @@ class QuickhullWorkspace {
   std::vector<char> span_used_;        // points_span: edges taken
   std::vector<int> span_idx_;          // step 6b: a group's extreme vertices
   std::vector<int> common_;            // exact_vertex(): points on all of a vertex's facets
-  detail::ExactOrientation eorient_;   // exact_normal()
-  std::vector<double> epool_;          // exact_normal(): cofactor expansions
   std::vector<int> cand_;              // merge_overlapping: the groups joining a group
   std::vector<std::pair<int, int>> tried_, failed_;  // merge_overlapping: root pairs that
                                                      // did not fit (all passes, this pass)

@@ -48,16 +48,6 @@ class QuickhullEngine {
   /// True if the last build was an exact construction (build_exact3, build_exact) and it
   /// succeeded.
   bool exact() const { return exact_; }
-  /// Exact builds: the bound on the error of facet f's double plane distance over the points'
-  /// diameter (exact_plane(), exact_plane_nd()).
-  Real fbound(int f) const { return fbound_[static_cast<std::size_t>(f)]; }
-  /// Exact builds: the cofactor expansions of facet f (ExactOrientation::cofactors() layout),
-  /// computed at its first exact orientation test, or nullptr if it had none.
-  const double* cached_cofactors(int f) const {
-    const std::size_t u = static_cast<std::size_t>(f);
-    if (u >= fcof_.size() || fcof_[u] == kNoCofactors) return nullptr;
-    return cofpool_.data() + fcof_[u];
-  }
   /// With `on`, build() gives up (exhausted()) instead of making a merged insertion
   /// (add_point_merged). The workspace sets it in 4-D and up, where the exact construction
   /// can take over: no grasp wrench set measured needed a merged insertion, while noisy
@@ -516,9 +506,23 @@ class QuickhullEngine {
     rows[d] = x;
     const int s = ExactOrientation::filtered_sign(d, rows);
     if (s != 0) return s;
+    return orient_.cofactor_sign(d, facet_cofactors(f), x);
+  }
+
+  /// Exact builds: the cofactors of the last row of facet f's orientation determinant
+  /// (ExactOrientation::cofactors() layout: d + 1 lengths, then d + 1 expansions), so that
+  /// orient(facet, x) = sum_j c_j x_j + c_d. Computed at the first request and kept (cofpool_);
+  /// the pointer is valid until the next facet's cofactors are computed.
+  const double* facet_cofactors(int f) const {
     std::size_t& at = fcof_[static_cast<std::size_t>(f)];
-    if (at == kNoCofactors) at = orient_.cofactors(d, rows, &cofpool_);
-    return orient_.cofactor_sign(d, cofpool_.data() + at, x);
+    if (at == kNoCofactors) {
+      const int d = dim();
+      const Real* rows[kHullMaxDim + 1] = {};
+      const int* v = fverts(f);
+      for (int k = 0; k < d; ++k) rows[k] = point(v[k]);
+      at = orient_.cofactors(d, rows, &cofpool_);
+    }
+    return cofpool_.data() + at;
   }
 
   /// Exact test: x strictly on the outer side of facet f (d >= 4). The double plane distance
