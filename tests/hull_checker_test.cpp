@@ -7,6 +7,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -265,6 +266,33 @@ TEST_F(BrokenHull, WrongNeighbour) {
   h.facet_neighbors[x].push_back(0);
   std::sort(h.facet_neighbors[x].begin(), h.facet_neighbors[x].end());
   EXPECT_THAT(failure(h), HasSubstr("shares no ridge"));
+}
+
+TEST_F(BrokenHull, WithoutTheRidgeRuleOnlyRidgesGoUnchecked) {
+  opt_.check_ridges = false;
+  EXPECT_TRUE(check_qhull(points_, hull_, opt_));
+  QhullHull asymmetric = hull_;
+  asymmetric.facet_neighbors[0].erase(asymmetric.facet_neighbors[0].begin());
+  EXPECT_THAT(failure(asymmetric), HasSubstr("not symmetric"));
+  QhullHull flipped = hull_;
+  flipped.normals.col(5) = -flipped.normals.col(5);
+  flipped.offsets(5) = -flipped.offsets(5);
+  EXPECT_THAT(failure(flipped), HasSubstr("outside facet 5"));
+  // a neighbour that shares no ridge is what the option lets through
+  QhullHull wrong = hull_;
+  int far = -1;
+  for (int g = 1; g < wrong.num_facets() && far < 0; ++g) {
+    const auto& nb = wrong.facet_neighbors[0];
+    if (!std::binary_search(nb.begin(), nb.end(), g)) far = g;
+  }
+  ASSERT_GE(far, 0);
+  wrong.facet_neighbors[0].push_back(far);
+  std::sort(wrong.facet_neighbors[0].begin(), wrong.facet_neighbors[0].end());
+  wrong.facet_neighbors[far].push_back(0);
+  std::sort(wrong.facet_neighbors[far].begin(), wrong.facet_neighbors[far].end());
+  EXPECT_TRUE(check_qhull(points_, wrong, opt_));
+  opt_.check_ridges = true;
+  EXPECT_THAT(failure(wrong), HasSubstr("shares no ridge"));
 }
 
 TEST_F(BrokenHull, MissingVertexAndNonUnitNormal) {

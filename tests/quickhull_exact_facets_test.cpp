@@ -2,6 +2,7 @@
 // exact checker (support/exact_hull_checker.hpp), on the sets whose tolerance-merged structure
 // fails the tolerance checker (bugs B5 and B7, noisy surfaces) and on closed-form cases.
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -97,13 +98,26 @@ TEST(QuickhullExactFacets, TheToleranceHullOfB7Number12IsNotExact) {
   ASSERT_EQ(tolerance_hull.status(), HullStatus::kOk);
   EXPECT_FALSE(check_exact_hull_object(p, tolerance_hull));
   EXPECT_FALSE(check_hull_object(p, tolerance_hull, checker_options_for(p, tolerance_hull)));
+  // Qhull's merged hull of the set has the same facets and fails the tolerance checker's ridge
+  // rule the same way: the rule, not the merge, gives way on such inputs.
+  const QhullHull q = qhull_hull(p);
+  ASSERT_TRUE(q.ok()) << q.message;
+  HullCheckOptions c = checker_options_for(p, tolerance_hull);
+  const auto qhull_check =
+      check_hull(p, q.normals, q.offsets, q.facet_vertices, q.facet_neighbors, q.vertices, c);
+  EXPECT_FALSE(qhull_check);
+  EXPECT_THAT(std::string(qhull_check.message()), ::testing::HasSubstr("neighbours"));
+  c.check_ridges = false;
+  EXPECT_TRUE(
+      check_hull(p, q.normals, q.offsets, q.facet_vertices, q.facet_neighbors, q.vertices, c));
+  EXPECT_TRUE(check_hull_object(p, tolerance_hull, c));
   const auto hull = quickhull<double, 6>(p, exact_facets<double>());
   EXPECT_TRUE(check_exact_hull_object(p, hull));
 }
 
 TEST(QuickhullExactFacets, FloatGraspStructureFailures) {
   // Bug B5: quickhull<float, 6> of the float grasps #11 and #19 of the stream of
-  // QuickhullVsQhullGrasp.DISABLED_RandomGraspsFloatStructure (seed 8129).
+  // QuickhullVsQhullGrasp.RandomGraspsFloatThinStructure (seed 8129).
   for (const int gi : {11, 19}) {
     const Eigen::Matrix<float, 6, Eigen::Dynamic> w = float_grasp(kRandomGraspSeed + 1, gi);
     const Eigen::MatrixXd p = w.cast<double>();

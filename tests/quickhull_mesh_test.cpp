@@ -12,6 +12,7 @@
 #include <string>
 
 #include "graspkit/geometry/quickhull.hpp"
+#include "support/exact_hull_checker.hpp"
 #include "support/obj_vertices.hpp"
 #include "support/point_sets.hpp"
 #include "support/quickhull_diff.hpp"
@@ -87,27 +88,34 @@ TEST(QuickhullMeshes, InvariantUnderRotationTranslationAndScale) {
 
 // Float hulls of the meshes: planes, volume, ε-free comparison to Qhull within float rounding,
 // and the checker. The banana's float hull has one notch vertex (bug B9, docs/known_hull_bugs.md):
-// the checker's ridge rule fails there, so it is compared without the checker.
+// no grouping within tol meets the checker's ridge rule there (docs/quickhull.md, "Structure
+// guarantees"), so it is checked without that rule.
 TEST(QuickhullMeshes, FloatMatchesQhull) {
   if (!meshes_present()) GTEST_SKIP() << "shared meshes not found in '" << shared_mesh_dir() << "'";
   for (const char* name : kMeshes) {
     const Eigen::MatrixXd p = mesh_points(name);
     if (!run_mesh(p)) continue;
-    const std::string what = std::string(name) + " (float)";
-    if (std::string(name) != "ycb/banana.obj") {
-      expect_matches_qhull<float, 3>(p, what, float_compare_options());
-      continue;
-    }
-    const Eigen::Matrix<float, 3, Eigen::Dynamic> pf = p.cast<float>();
-    const Eigen::MatrixXd pd = pf.cast<double>();
-    const auto hull = quickhull<float, 3>(pf);
-    const QhullHull q = qhull_hull(pd);
-    ASSERT_TRUE(q.ok()) << what << ": " << q.message;
-    ASSERT_EQ(hull.status(), HullStatus::kOk) << what;
-    HullCompareOptions o = float_compare_options();
-    o.distance_tolerance = 2.0 * static_cast<double>(hull.tolerance());
-    EXPECT_TRUE(compare_with_qhull(pd, hull, q, o)) << what;
+    const bool thin = std::string(name) == "ycb/banana.obj";
+    expect_matches_qhull<float, 3>(p, std::string(name) + " (float)", float_compare_options(),
+                                   /*check_ridges=*/!thin);
   }
+}
+
+// The banana's float hull with exact_facets: the exact checker, ridge rule included, accepts
+// it; it keeps the facets that are coplanar only within tol apart.
+TEST(QuickhullMeshes, BananaFloatExactFacets) {
+  if (!meshes_present()) GTEST_SKIP() << "shared meshes not found in '" << shared_mesh_dir() << "'";
+  const Eigen::MatrixXd p = mesh_points("ycb/banana.obj");
+  if (!run_mesh(p)) GTEST_SKIP() << "7866 vertices: Release only";
+  const Eigen::Matrix<float, 3, Eigen::Dynamic> pf = p.cast<float>();
+  QuickhullOptions<float> o;
+  o.exact_facets = true;
+  const auto hull = quickhull<float, 3>(pf, o);
+  const auto tolerance_hull = quickhull<float, 3>(pf);
+  ASSERT_EQ(hull.status(), HullStatus::kOk);
+  EXPECT_TRUE(check_exact_hull_object(pf.cast<double>(), hull));
+  EXPECT_GE(hull.num_facets(), tolerance_hull.num_facets());
+  EXPECT_NEAR(hull.volume(), tolerance_hull.volume(), 1e-5f * tolerance_hull.volume());
 }
 
 TEST(QuickhullMeshes, ReaderRejectsMalformedVertexLine) {

@@ -53,6 +53,32 @@ TEST(QuickhullVsQhullDegenerate, NearCoplanarClusters) {
   }
 }
 
+// Cube surfaces in 4-D-6-D with noise 1e-13 (about 3 tol) and no corners: the merged facets
+// hold points up to tol off their planes, and in places the ridges of their vertex sets at tol
+// lie in two or no neighbours, which no grouping within tol avoids (docs/quickhull.md,
+// "Structure guarantees"). The hull must still match Qhull's within 2 tol (containment both
+// ways, ε, volume) and pass the checker without its ridge rule. QuickhullExactFacets judges the
+// exact structure of such sets.
+TEST(QuickhullVsQhullDegenerate, NoisyCubeSurfacesWithoutCorners) {
+  struct Case {
+    int dim, n;
+    unsigned seed;
+  };
+  for (const Case c :
+       {Case{4, 200, 1}, Case{4, 1000, 3}, Case{5, 100, 1}, Case{5, 300, 3}, Case{6, 120, 3}}) {
+    if (kSanitizedBuild && c.n > 200) continue;
+    std::mt19937 rng(c.seed);
+    const Eigen::MatrixXd p = near_coplanar_points(c.dim, c.n, rng, 1e-13);
+    HullCompareOptions o;
+    o.exact_structure = false;
+    o.volume_tolerance = 1e-6;
+    o.epsilon_tolerance = 1e-6;
+    expect_matches_qhull<double, kDyn>(
+        p, "noisy " + std::to_string(c.dim) + "-D cube surface, " + std::to_string(c.n) + " points",
+        o, /*check_ridges=*/false);
+  }
+}
+
 TEST(QuickhullVsQhullDegenerate, RankDeficient) {
   std::mt19937 rng{kSeed + 2};
   for (int d = 2; d <= 6; ++d) {

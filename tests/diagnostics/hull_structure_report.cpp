@@ -1,20 +1,23 @@
 // Counts the hull checker's errors over fixed families of hard inputs, for work on the merged
 // facet structure (docs/known_hull_bugs.md, docs/quickhull.md step 7). Not a test: it asserts
 // nothing and prints counts. Built only with -DGRASPKIT_BUILD_DIAGNOSTICS=ON:
-//   build/<dir>/tests/hull_structure_report [noisy|float|b7|all|exact]
+//   build/<dir>/tests/hull_structure_report [noisy|float|b7|all|exact|qhull]
 //  - noisy: near_coplanar_points (cube surfaces, noise 1e-13 ≈ 3 tol) in 4-D–6-D;
 //  - float: quickhull<float, 6> of six seeded random grasp streams (25 grasps each);
 //  - b7:    quickhull<double, 6> of float-rounded grasps, seeds 8128–8133 (40 each).
 // Errors are counted by kind (ridge in 0 / 2 neighbours, coplanar neighbours, ...).
 // exact: the same three families with QuickhullOptions::exact_facets, judged by the exact
 // checker (support/exact_hull_checker.hpp); prints the number of failing sets.
+// qhull: the b7 family's facet vertex sets against Qhull's (docs/verification.md 4e).
 
 #include <cstdio>
 #include <map>
 #include <random>
+#include <set>
 #include <sstream>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "graspkit/geometry/quickhull.hpp"
 #include "support/exact_hull_checker.hpp"
@@ -152,6 +155,43 @@ void exact_families() {
   std::printf("exact facets: %d of %d sets fail the exact checker\n", failing, sets);
 }
 
+/// B7 against Qhull: facet vertex sets (duplicates identified) of quickhull<double, 6> and
+/// Qhull's merged hull of the same float-rounded grasps, seeds 8128-8133.
+void b7_vs_qhull() {
+  int sets = 0, differing = 0;
+  long facets = 0, only_ours = 0, only_qhull = 0;
+  for (unsigned seed = 8128; seed < 8134; ++seed) {
+    std::mt19937 rng{seed};
+    for (int i = 0; i < 40; ++i) {
+      const auto g = graspkit::test::random_grasp(rng);
+      const Eigen::Matrix<double, 6, Eigen::Dynamic> w = g.wrenches.cast<float>().cast<double>();
+      const Eigen::MatrixXd wd = w;
+      const auto hull = graspkit::quickhull<double, 6>(w);
+      const graspkit::test::QhullHull q = graspkit::test::qhull_hull(wd);
+      if (hull.status() != HullStatus::kOk || !q.ok()) continue;
+      ++sets;
+      const std::vector<int> rep = graspkit::test::detail::duplicate_representatives(wd);
+      std::set<std::vector<int>> ours, theirs;
+      for (const auto& f : hull.facet_vertices())
+        ours.insert(graspkit::test::detail::canonical(f, rep));
+      for (const auto& f : q.facet_vertices)
+        theirs.insert(graspkit::test::detail::canonical(f, rep));
+      facets += static_cast<long>(ours.size());
+      long a = 0, b = 0;
+      for (const auto& f : ours) a += theirs.count(f) ? 0 : 1;
+      for (const auto& f : theirs) b += ours.count(f) ? 0 : 1;
+      only_ours += a;
+      only_qhull += b;
+      if (a || b) {
+        ++differing;
+        std::printf("  seed %u #%d: %ld facets only ours, %ld only Qhull's\n", seed, i, a, b);
+      }
+    }
+  }
+  std::printf("B7 vs Qhull: %d of %d sets differ; %ld facets, %ld only ours, %ld only Qhull's\n",
+              differing, sets, facets, only_ours, only_qhull);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -161,5 +201,6 @@ int main(int argc, char** argv) {
   if (what == "b7" || what == "all")
     grasp_family("double hulls of float-rounded grasps (B7)", 8128, 40, false);
   if (what == "exact") exact_families();
+  if (what == "qhull") b7_vs_qhull();
   return 0;
 }

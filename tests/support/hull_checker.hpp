@@ -46,6 +46,11 @@ struct HullCheckOptions {
   double normal_tolerance = 1e-6;  ///< allowed |‖n‖ − 1|
   double coplanar_tolerance = -1;  ///< < 0: use `tolerance`
   bool check_adjacency = true;     ///< checks 5 and 6 (needs facet_neighbors)
+  /// The ridge part of check 5 (each ridge in exactly one neighbour, each neighbour shares a
+  /// ridge). Off only for the tolerance-merged structure of inputs with features thinner than
+  /// ~100 tol, where no grouping within tol meets it (docs/quickhull.md, "Structure
+  /// guarantees"); those inputs are judged exactly with `exact_facets` instead.
+  bool check_ridges = true;
   bool check_duplicate_planes = true;
   long long max_ridge_subsets = 500;
   int max_messages = 8;  ///< errors listed in the failure message

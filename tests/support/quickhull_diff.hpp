@@ -51,10 +51,12 @@ HullCheckOptions checker_options_for(const Eigen::MatrixXd& points, const Hull& 
   return c;
 }
 
-/// Runs both hulls and every check; `o` sets the comparison tolerances.
+/// Runs both hulls and every check; `o` sets the comparison tolerances. `check_ridges = false`
+/// leaves out the checker's ridge rule (HullCheckOptions::check_ridges), for the
+/// tolerance-merged structure of inputs with features thinner than ~100 tol.
 template <typename Scalar, int Dim>
 void expect_matches_qhull(const Eigen::MatrixXd& points_in, const std::string& what,
-                          const HullCompareOptions& o = {}) {
+                          const HullCompareOptions& o = {}, bool check_ridges = true) {
   using PointMatrix = Eigen::Matrix<Scalar, Dim, Eigen::Dynamic>;
   const PointMatrix p = points_in.cast<Scalar>();
   const Eigen::MatrixXd pd = p.template cast<double>();
@@ -63,7 +65,9 @@ void expect_matches_qhull(const Eigen::MatrixXd& points_in, const std::string& w
   ASSERT_TRUE(q.ok()) << what << ": Qhull failed: " << q.message;
   ASSERT_EQ(hull.status(), HullStatus::kOk) << what;
   EXPECT_EQ(hull.affine_rank(), static_cast<int>(pd.rows())) << what;
-  EXPECT_TRUE(check_hull_object(pd, hull, checker_options_for(pd, hull))) << what;
+  HullCheckOptions c = checker_options_for(pd, hull);
+  c.check_ridges = check_ridges;
+  EXPECT_TRUE(check_hull_object(pd, hull, c)) << what;
   HullCompareOptions oo = o;
   if (!oo.exact_structure && !(oo.distance_tolerance > 0)) {
     oo.distance_tolerance = 2.0 * static_cast<double>(hull.tolerance());
@@ -117,11 +121,11 @@ void differential_coplanar_sets(int d, unsigned seed) {
 /// QH6154 and graspkit's kLowerDimensional with affine rank < 6.
 template <typename Scalar>
 void expect_grasp_matches_qhull(const Eigen::MatrixXd& w, const std::string& what,
-                                const HullCompareOptions& o) {
+                                const HullCompareOptions& o, bool check_ridges = true) {
   const Eigen::MatrixXd wd = w.cast<Scalar>().template cast<double>();
   const QhullHull q = qhull_hull(wd);
   if (q.ok()) {
-    expect_matches_qhull<Scalar, 6>(w, what, o);
+    expect_matches_qhull<Scalar, 6>(w, what, o, check_ridges);
     return;
   }
   ASSERT_EQ(q.status, QhullStatus::kFlatSimplex) << what << ": " << q.message;

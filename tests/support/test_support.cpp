@@ -250,7 +250,7 @@ std::set<std::vector<int>> enumerate_ridges(const Eigen::MatrixXd& y, double tol
         }
       }
     }
-    for (int f = 0; f < nf; ++f) {
+    for (int f = 0; f < nf && opt.check_ridges; ++f) {
       const auto& fv = facet_vertices[f];
       const int m = static_cast<int>(fv.size());
       if (m < dim || dim < 2) continue;

@@ -130,7 +130,11 @@ class ConvexHull {
   [[nodiscard]] const std::vector<std::vector<int>>& facet_vertices() const noexcept {
     return facet_vertices_;
   }
-  /// Per facet, the sorted ids of the facets sharing a ridge with it.
+  /// Per facet, the sorted ids of the facets sharing a ridge with it; symmetric, without
+  /// self-loops. Default merge: neighbours are not coplanar within tol/2, and each ridge of a
+  /// facet lies in exactly one neighbour unless the input has features within ~100 tol of
+  /// degeneracy. exact_facets: neighbours are not exactly coplanar, and each ridge lies in
+  /// exactly one neighbour always (docs/quickhull.md, "Structure guarantees").
   [[nodiscard]] const std::vector<std::vector<int>>& facet_neighbors() const noexcept {
     return facet_neighbors_;
   }
