@@ -95,6 +95,12 @@ TEST(ExactOrientationNd, MatchesIntegerOracleOnNearFlatSimplices) {
       const int filtered = graspkit::detail::ExactOrientation::filtered_sign(d, rows);
       ASSERT_TRUE(filtered == 0 || filtered == expected) << "d " << d << " trial " << trial;
       decided += filtered != 0 ? 1 : 0;
+      // and so does the double-double stage, at least where the double filter does
+      const int dd = graspkit::detail::ExactOrientation::dd_filtered_sign(d, rows);
+      ASSERT_TRUE(dd == 0 || dd == expected) << "d " << d << " trial " << trial;
+      if (filtered != 0) {
+        ASSERT_EQ(dd, filtered) << "d " << d << " trial " << trial;
+      }
       // the cofactors of the last row give the same sign
       std::vector<double> pool;
       const std::size_t at = orient.cofactors(d, rows, &pool);
@@ -107,6 +113,58 @@ TEST(ExactOrientationNd, MatchesIntegerOracleOnNearFlatSimplices) {
     EXPECT_GT(zeros, 50) << "d " << d;
     EXPECT_GT(nonzeros, 50) << "d " << d;
     EXPECT_GE(decided, 0.9 * nonzeros) << "d " << d;
+  }
+}
+
+// The double-double stage between the double filter and the exact expansions: it decides only
+// when it is right (against the exact sign), and it decides the determinants that the double
+// filter leaves open down to ~1e-27 of the permanent: a point moved off the hyperplane of d
+// points by 10^-k (k = 15 ... 27; at k = 15 the double filter decides part of them), and the
+// point rounded onto that hyperplane (det ~ eps). Points rounded onto a flat of dimension d − 2
+// (det ~ eps²) stay mostly undecided, never wrong.
+TEST(ExactOrientationNd, DoubleDoubleFilterDecidesOnlyWhenRight) {
+  using graspkit::detail::ExactOrientation;
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(-1, 1);
+  ExactOrientation orient;
+  for (int d = 2; d <= 6; ++d) {
+    int open = 0, dd_decided = 0, checked = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+      std::vector<std::vector<double>> x(static_cast<std::size_t>(d + 1),
+                                         std::vector<double>(static_cast<std::size_t>(d)));
+      const int kind = trial % 4;  // 0: off by 10^-k, 1: rounded onto it, 2/3: two lost dims
+      const int base_points = kind >= 2 ? d - 1 : d;  // spanning a (d−1)- or (d−2)-flat
+      for (int k = 0; k < base_points; ++k)
+        for (int i = 0; i < d; ++i) x[k][i] = u(rng);
+      for (int k = base_points; k <= d; ++k) {
+        // an affine combination of the base points, rounded to double
+        std::vector<double> c(static_cast<std::size_t>(base_points));
+        double sum = 0;
+        for (int b = 1; b < base_points; ++b) sum += (c[b] = u(rng));
+        c[0] = 1 - sum;
+        for (int i = 0; i < d; ++i) {
+          double v = 0;
+          for (int b = 0; b < base_points; ++b) v += c[b] * x[b][i];
+          x[k][i] = v;
+        }
+      }
+      if (kind == 0) x[d][trial % d] += std::pow(10.0, -(15 + (trial / 4) % 13));
+      const double* rows[graspkit::detail::kHullMaxDim + 1];
+      for (int k = 0; k <= d; ++k) rows[k] = x[k].data();
+      const int exact = orient.sign(d, rows);
+      const int filtered = ExactOrientation::filtered_sign(d, rows);
+      const int dd = ExactOrientation::dd_filtered_sign(d, rows);
+      ASSERT_TRUE(dd == 0 || dd == exact) << "d " << d << " trial " << trial;
+      ASSERT_TRUE(filtered == 0 || filtered == exact) << "d " << d << " trial " << trial;
+      ++checked;
+      if (kind <= 1 && filtered == 0 && exact != 0) {
+        ++open;
+        dd_decided += dd != 0 ? 1 : 0;
+      }
+    }
+    EXPECT_EQ(checked, 400);
+    EXPECT_GT(open, 100) << "d " << d;  // the double filter leaves these open
+    EXPECT_GE(dd_decided, 0.9 * open) << "d " << d << ": " << dd_decided << " of " << open;
   }
 }
 
@@ -136,6 +194,9 @@ TEST(ExactOrientationNd, MixedMagnitudesAndTinyOffsets) {
         x[d][0] = h;
         const int expected = h > 0 ? base : h < 0 ? -base : 0;
         EXPECT_EQ(orient.sign(d, rows), expected) << "d " << d << " h " << h;
+        // the double-double stage on its own (an unsound bound, e.g. 1e-36 · perm, fails here)
+        const int dd = graspkit::detail::ExactOrientation::dd_filtered_sign(d, rows);
+        EXPECT_TRUE(dd == 0 || dd == expected) << "d " << d << " h " << h;
       }
     }
   }

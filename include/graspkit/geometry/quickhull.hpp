@@ -69,7 +69,7 @@ struct QuickhullOptions {
   /// the affine rank (input flat within tol is kLowerDimensional); the subspace hull is built
   /// the same way from the projected (rounded) coordinates. merge_coplanar is ignored. Should
   /// the exact construction return false (exact signs rule it out), the tolerance-merged hull
-  /// is returned. About 1.6x the cost of exact_construction on grasp wrench sets.
+  /// is returned. About 1.6-1.9x the cost of exact_construction on grasp wrench sets.
   bool exact_facets = false;
 };
 

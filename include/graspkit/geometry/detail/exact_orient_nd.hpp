@@ -97,9 +97,11 @@ class ExactOrientation {
  public:
   /// Exact sign (+1, 0, −1) of det M, M the (d+1) x (d+1) matrix with rows (x_i, 1),
   /// x_i = rows[i] (d coordinates each), i = 0..d. Equals the sign of det[x_i − x_d]
-  /// (rows, i < d); in 3-D it is orient3d(x_0, x_1, x_2, x_3). filtered_sign() first.
+  /// (rows, i < d); in 3-D it is orient3d(x_0, x_1, x_2, x_3). filtered_sign() and
+  /// dd_filtered_sign() first.
   int sign(int d, const double* const* rows) {
-    const int f = filtered_sign(d, rows);
+    int f = filtered_sign(d, rows);
+    if (f == 0) f = dd_filtered_sign(d, rows);
     if (f != 0) return f;
     minors(d, rows, d + 1);
     const int full = (1 << (d + 1)) - 1;
@@ -151,6 +153,59 @@ class ExactOrientation {
     if (!(per[full] >= 0x1p-900)) return 0;  // underflow (or NaN): leave it to the exact stage
     const double bound = 4 * d * 2.220446049250313e-16 * per[full];
     const double det = val[full];
+    return det > bound ? 1 : det < -bound ? -1 : 0;
+  }
+
+  /// The sign of det M from a double-double evaluation when that provably decides it, else 0:
+  /// the stage between filtered_sign() and the exact expansions. The differences x_i − x_d
+  /// are exact as double-double values (TwoSum), and det A is the same cofactor expansion over
+  /// column subsets in double-double arithmetic (dd_mul, dd_add). Each double-double operation
+  /// has relative error at most 7u² (u = 2^-53; Joldes, Muller & Popescu 2017, "Tight and
+  /// rigorous error bounds for basic building blocks of double-word arithmetic": DWTimesDW1
+  /// 7u², AccurateDWPlusDW 3u² + 13u³). Along any term of the expansion at most d products and
+  /// d² sums act, so the computed value is within γ_{d² + d} · perm|A| of det A, γ_n =
+  /// 7nu² / (1 − 7nu²): below 6.3e-30 · perm|A| for d ≤ 8. The sign is taken when |det|
+  /// exceeds 1e-28 · perm|A| (perm|A| in double from the high parts, within a factor 1 + 4du of
+  /// the exact permanent of |A|, below the margin). Undecided (0) when perm|A| is below
+  /// 2^-700, so that underflow in the low parts stays far below the bound. It decides the
+  /// determinants that rounding pushed 1e-16 from zero (one lost dimension), not those of
+  /// points that lie within rounding of a flat two dimensions lower (det ~ u² · perm|A|).
+  /// About 20 d·2^(d−1) flops: ~4000 in 6-D, against tens of microseconds for the exact stage.
+  static int dd_filtered_sign(int d, const double* const* rows) {
+    constexpr int kMax = 8;
+    DoubleDouble a[kMax][kMax];
+    double mag[kMax][kMax];
+    for (int i = 0; i < d; ++i) {
+      for (int j = 0; j < d; ++j) {
+        a[i][j] = two_sum(rows[i][j], -rows[d][j]);
+        mag[i][j] = std::abs(a[i][j].hi);
+      }
+    }
+    DoubleDouble val[1 << kMax];
+    double per[1 << kMax];
+    val[0] = {1, 0};
+    per[0] = 1;
+    const int full = (1 << d) - 1;
+    for (int mask = 1; mask <= full; ++mask) {
+      int k = -1;  // the row this minor ends on: |S| − 1
+      for (int j = 0; j < d; ++j) k += (mask >> j) & 1;
+      DoubleDouble v;
+      double p = 0;
+      int pos = 0;
+      for (int j = 0; j < d; ++j) {
+        if (!((mask >> j) & 1)) continue;
+        const int sub = mask & ~(1 << j);
+        const DoubleDouble t = dd_mul(a[k][j], val[sub]);
+        v = (k + pos) % 2 == 0 ? dd_add(v, t) : dd_sub(v, t);
+        p += mag[k][j] * per[sub];
+        ++pos;
+      }
+      val[mask] = v;
+      per[mask] = p;
+    }
+    if (!(per[full] >= 0x1p-700)) return 0;  // underflow (or NaN): leave it to the exact stage
+    const double bound = 1e-28 * per[full];
+    const double det = val[full].hi;
     return det > bound ? 1 : det < -bound ? -1 : 0;
   }
 

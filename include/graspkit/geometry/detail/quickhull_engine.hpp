@@ -497,14 +497,21 @@ class QuickhullEngine {
   /// ExactOrientation::filtered_sign() (a double determinant with a permanent bound) when it
   /// decides, else exactly. The cofactors of x's row depend on the facet only; they are
   /// computed at the facet's first exact test and kept (cofpool_), so each further test costs
-  /// d + 1 expansion scalings instead of the (d + 1) 2^d of a whole determinant.
+  /// d + 1 expansion scalings instead of the (d + 1) 2^d of a whole determinant. Until the
+  /// facet has them, dd_filtered_sign() (the double filter in double-double) is tried first:
+  /// it decides most signs that the double filter leaves open on grasp wrench sets, so most
+  /// facets never need their cofactors (Dex-Net set: exact construction 6.8 → 3.7 ms).
   int orient_facet(int f, const Real* x) const {
     const int d = dim();
     const Real* rows[kHullMaxDim + 1] = {};
     const int* v = fverts(f);
     for (int k = 0; k < d; ++k) rows[k] = point(v[k]);
     rows[d] = x;
-    const int s = ExactOrientation::filtered_sign(d, rows);
+    int s = ExactOrientation::filtered_sign(d, rows);
+    if (s != 0) return s;
+    if (fcof_[static_cast<std::size_t>(f)] != kNoCofactors)
+      return orient_.cofactor_sign(d, facet_cofactors(f), x);
+    s = ExactOrientation::dd_filtered_sign(d, rows);
     if (s != 0) return s;
     return orient_.cofactor_sign(d, facet_cofactors(f), x);
   }
