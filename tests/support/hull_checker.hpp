@@ -16,7 +16,7 @@
 ///  5. closed adjacency: neighbour lists symmetric, no self-loops or duplicates; every ridge of
 ///     every facet — the (Dim−2)-faces of conv(facet vertices), enumerated by brute force inside
 ///     the facet's hyperplane — is contained in the vertex set of exactly one neighbour, and every
-///     neighbour contains a ridge;
+///     neighbour contains a ridge (this ridge part is skipped with `check_ridges = false`);
 ///  6. local convexity: for adjacent f, g some vertex of g lies strictly below f's plane by more
 ///     than coplanar_tolerance (not coplanar; "not reflex" is implied by 3);
 ///  7. vertex set = union of facet vertex sets; each vertex lies on ≥ Dim facets; non-vertex
