@@ -124,35 +124,20 @@ class ExactOrientation {
   /// underflow and the bound no longer holds. d·2^(d−1) multiply-adds: ~100 flops in 4-D, ~600
   /// in 6-D.
   static int filtered_sign(int d, const double* const* rows) {
-    constexpr int kMax = 8;
-    double a[kMax][kMax];
-    for (int i = 0; i < d; ++i)
-      for (int j = 0; j < d; ++j) a[i][j] = rows[i][j] - rows[d][j];
-    double val[1 << kMax];
-    double per[1 << kMax];
-    val[0] = 1;
-    per[0] = 1;
-    const int full = (1 << d) - 1;
-    // subsets in increasing numeric order: S \ {j} < S comes first
-    for (int mask = 1; mask <= full; ++mask) {
-      int k = -1;  // the row this minor ends on: |S| − 1
-      for (int j = 0; j < d; ++j) k += (mask >> j) & 1;
-      double v = 0, p = 0;
-      int pos = 0;
+    double a[kFilterMax][kFilterMax];
+    double mag[kFilterMax][kFilterMax];
+    for (int i = 0; i < d; ++i) {
       for (int j = 0; j < d; ++j) {
-        if (!((mask >> j) & 1)) continue;
-        const int sub = mask & ~(1 << j);
-        const double t = a[k][j] * val[sub];
-        v += (k + pos) % 2 == 0 ? t : -t;
-        p += std::abs(a[k][j]) * per[sub];
-        ++pos;
+        a[i][j] = rows[i][j] - rows[d][j];
+        mag[i][j] = std::abs(a[i][j]);
       }
-      val[mask] = v;
-      per[mask] = p;
     }
-    if (!(per[full] >= 0x1p-900)) return 0;  // underflow (or NaN): leave it to the exact stage
-    const double bound = 4 * d * 2.220446049250313e-16 * per[full];
-    const double det = val[full];
+    double det = 0;
+    const double per = subset_expansion(
+        d, a, mag, [](double x, double y) { return x * y; },
+        [](double x, double y) { return x + y; }, [](double x) { return -x; }, &det);
+    if (!(per >= 0x1p-900)) return 0;  // underflow (or NaN): leave it to the exact stage
+    const double bound = 4 * d * 2.220446049250313e-16 * per;
     return det > bound ? 1 : det < -bound ? -1 : 0;
   }
 
@@ -172,41 +157,22 @@ class ExactOrientation {
   /// points that lie within rounding of a flat two dimensions lower (det ~ u² · perm|A|).
   /// About 20 d·2^(d−1) flops: ~4000 in 6-D, against tens of microseconds for the exact stage.
   static int dd_filtered_sign(int d, const double* const* rows) {
-    constexpr int kMax = 8;
-    DoubleDouble a[kMax][kMax];
-    double mag[kMax][kMax];
+    DoubleDouble a[kFilterMax][kFilterMax];
+    double mag[kFilterMax][kFilterMax];
     for (int i = 0; i < d; ++i) {
       for (int j = 0; j < d; ++j) {
         a[i][j] = two_sum(rows[i][j], -rows[d][j]);
         mag[i][j] = std::abs(a[i][j].hi);
       }
     }
-    DoubleDouble val[1 << kMax];
-    double per[1 << kMax];
-    val[0] = {1, 0};
-    per[0] = 1;
-    const int full = (1 << d) - 1;
-    for (int mask = 1; mask <= full; ++mask) {
-      int k = -1;  // the row this minor ends on: |S| − 1
-      for (int j = 0; j < d; ++j) k += (mask >> j) & 1;
-      DoubleDouble v;
-      double p = 0;
-      int pos = 0;
-      for (int j = 0; j < d; ++j) {
-        if (!((mask >> j) & 1)) continue;
-        const int sub = mask & ~(1 << j);
-        const DoubleDouble t = dd_mul(a[k][j], val[sub]);
-        v = (k + pos) % 2 == 0 ? dd_add(v, t) : dd_sub(v, t);
-        p += mag[k][j] * per[sub];
-        ++pos;
-      }
-      val[mask] = v;
-      per[mask] = p;
-    }
-    if (!(per[full] >= 0x1p-700)) return 0;  // underflow (or NaN): leave it to the exact stage
-    const double bound = 1e-28 * per[full];
-    const double det = val[full].hi;
-    return det > bound ? 1 : det < -bound ? -1 : 0;
+    DoubleDouble det;
+    const double per = subset_expansion(
+        d, a, mag, [](DoubleDouble x, DoubleDouble y) { return dd_mul(x, y); },
+        [](DoubleDouble x, DoubleDouble y) { return dd_add(x, y); },
+        [](DoubleDouble x) { return dd_neg(x); }, &det);
+    if (!(per >= 0x1p-700)) return 0;  // underflow (or NaN): leave it to the exact stage
+    const double bound = 1e-28 * per;
+    return det.hi > bound ? 1 : det.hi < -bound ? -1 : 0;
   }
 
   /// The cofactors of the last row of M for the d fixed rows x_0..x_{d-1} (a facet's
@@ -252,6 +218,43 @@ class ExactOrientation {
   }
 
  private:
+  static constexpr int kFilterMax = 8;  // largest d of the filters (kHullMaxDim)
+
+  /// det A for the d x d matrix a, by the cofactor expansion over column subsets that both
+  /// filters share (the minor of the first |S| rows over the columns S, from those of S \ {j},
+  /// subsets in increasing numeric order so that S \ {j} comes first), in the arithmetic of
+  /// `mul`, `add` and `neg` on Value; *det receives it. Returns the permanent of `mag` (|a| in
+  /// double) by the same recursion, the scale of the filters' error bounds.
+  template <typename Value, typename Mul, typename Add, typename Neg>
+  static double subset_expansion(int d, const Value (*a)[kFilterMax],
+                                 const double (*mag)[kFilterMax], Mul mul, Add add, Neg neg,
+                                 Value* det) {
+    Value val[1 << kFilterMax];
+    double per[1 << kFilterMax];
+    val[0] = Value{1};
+    per[0] = 1;
+    const int full = (1 << d) - 1;
+    for (int mask = 1; mask <= full; ++mask) {
+      int k = -1;  // the row this minor ends on: |S| − 1
+      for (int j = 0; j < d; ++j) k += (mask >> j) & 1;
+      Value v{};
+      double p = 0;
+      int pos = 0;
+      for (int j = 0; j < d; ++j) {
+        if (!((mask >> j) & 1)) continue;
+        const int sub = mask & ~(1 << j);
+        const Value t = mul(a[k][j], val[sub]);
+        v = add(v, (k + pos) % 2 == 0 ? t : neg(t));
+        p += mag[k][j] * per[sub];
+        ++pos;
+      }
+      val[mask] = v;
+      per[mask] = p;
+    }
+    *det = val[full];
+    return per[full];
+  }
+
   /// The minors of the first `used` rows of M over every `used`-subset of its d + 1 columns,
   /// each an expansion at level_[cur_].data() + off_[mask], length len_[mask].
   void minors(int d, const double* const* rows, int used) {
