@@ -10,6 +10,7 @@
 #include <iterator>
 #include <random>
 #include <string>
+#include <utility>
 
 #include "graspkit/geometry/quickhull.hpp"
 #include "support/point_sets.hpp"
@@ -162,6 +163,23 @@ TEST(QuickhullVsQhullGrasp, RandomGraspsFloatThinStructure) {
     expect_grasp_matches_qhull<float>(g.wrenches,
                                       g.description + " #" + std::to_string(i) + " (float)",
                                       float_compare_options(), /*check_ridges=*/false);
+  }
+}
+
+// Found by a sweep over new seeds (session 15): quickhull<float, 6> of grasp 15 of the stream
+// 9000 ("box k=7 m=7 mu=0.999426 hard") and grasp 2 of 9003 reported three and five adjacent
+// facets with the same plane bit for bit (groups grown from seeds that inherited one plane,
+// with a vertex 0.95-1 tol below it between them), which the checker rejects as facets on one
+// hyperplane. The equal-plane join of step 6 ran only on noisy input; it now always runs.
+// Checked without the ridge rule (thin features, "Structure guarantees").
+TEST(QuickhullVsQhullGrasp, FloatFacetsOnOneHyperplaneAreOneFacet) {
+  for (const auto& [seed, index] : {std::pair{9000u, 15}, std::pair{9003u, 2}}) {
+    std::mt19937 rng{seed};
+    TestGrasp g;
+    for (int i = 0; i <= index; ++i) g = random_grasp(rng);
+    expect_grasp_matches_qhull<float>(
+        g.wrenches, g.description + " #" + std::to_string(index) + " of " + std::to_string(seed),
+        float_compare_options(), /*check_ridges=*/false);
   }
 }
 

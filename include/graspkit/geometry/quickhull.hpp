@@ -674,9 +674,11 @@ class QuickhullWorkspace {
       bool merged = false;
       // Adjacent groups whose seeds carry the same plane bit for bit (a plane inherited
       // across a horizon, step 3) lie on one hyperplane: one facet, even where the growth
-      // could not join them (noise at the tolerance scale between them, bug B4).
-      // (Only where step 5 dropped a vertex on d or more facets: on such noise.)
-      if (seeded && !exact && span_dropped) merged = merge_equal_planes(d);
+      // could not join them (noise at the tolerance scale between them, bug B4; a vertex
+      // 0.95-1 tol below the shared plane in float grasp hulls, session 15). Until session 15
+      // only where step 5 dropped a vertex on d or more facets; on float grasp sets of other
+      // seeds (9000 #15, 9003 #2) the split groups were reported as facets on one hyperplane.
+      if (seeded && !exact) merged = merge_equal_planes(d);
       // Groups that share a full-dimensional piece of extreme vertices overlap (nearly
       // coplanar groups folded over each other): one facet where one plane holds them. Not
       // where step 5's first pass dropped a vertex on d or more facets (noise at the
