@@ -79,6 +79,35 @@ TEST(QuickhullVsQhullDegenerate, NoisyCubeSurfacesWithoutCorners) {
   }
 }
 
+// Found by a sweep in session 15 (its stream replayed here): 4-D cube corners plus 80 points
+// on the faces with noise 1e-12 (~30 tol). A group grown from a seed kept the corners 8-11 of
+// the x4 = 1 face as its only extreme vertices after step 5 dropped its apex, a noisy point
+// 1e-12 off the face: a facet whose vertices span only a 2-flat, coplanar with a neighbour.
+// Step 6 now treats a seeded group whose extreme vertices do not span a (d-1)-flat as a
+// fragment. Checked without the ridge rule (noise of 30 tol: thin features).
+TEST(QuickhullVsQhullDegenerate, NoisyCubeFaceFragmentJoinsItsFacet) {
+  const int d = 4;
+  std::mt19937 rng{502};
+  for (int n : {20, 100, 400})
+    for (int k = 0; k < 3; ++k) (void)(k == 0 ? ball_points(d, n, rng) : sphere_points(d, n, rng));
+  (void)cube_surface_points(d, 80, rng);
+  (void)random_rotation(d, rng);
+  (void)with_duplicates(sphere_points(d, 40, rng), 40, rng);
+  Eigen::MatrixXd p;
+  for (const double noise : {1e-15, 1e-12}) {
+    const Eigen::MatrixXd corners = cube_surface_points(d, 0, rng);
+    const Eigen::MatrixXd cloud = near_coplanar_points(d, 80, rng, noise);
+    p.resize(d, corners.cols() + cloud.cols());
+    p << corners, cloud;
+  }
+  HullCompareOptions o;
+  o.exact_structure = false;
+  o.volume_tolerance = 1e-6;
+  o.epsilon_tolerance = 1e-6;
+  expect_matches_qhull<double, kDyn>(p, "4-D cube corners + noisy faces (1e-12)", o,
+                                     /*check_ridges=*/false);
+}
+
 TEST(QuickhullVsQhullDegenerate, RankDeficient) {
   std::mt19937 rng{kSeed + 2};
   for (int d = 2; d <= 6; ++d) {

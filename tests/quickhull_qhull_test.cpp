@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <string>
 
 #include "graspkit/geometry/quickhull.hpp"
 #include "support/point_sets.hpp"
@@ -20,6 +21,22 @@ TEST(QuickhullVsQhull, Random2D) { differential_random_sets<2>(2, {3, 10, 100, 1
 TEST(QuickhullVsQhull, Random3D) { differential_random_sets<3>(3, {4, 10, 100, 1000}, kSeed); }
 TEST(QuickhullVsQhull, Coplanar2D) { differential_coplanar_sets<2>(2, kSeed); }
 TEST(QuickhullVsQhull, Coplanar3D) { differential_coplanar_sets<3>(3, kSeed); }
+
+// Found by a sweep in session 15: float hulls of 400 random points on the unit circle left a
+// short edge next to a long one unmerged although the long edge's line holds the short edge's
+// far vertex within tol (the checker: adjacent facets coplanar within tol/2), on 47 of 300
+// seeds. The short edge's line is the ill-determined one, so the 2-D merge now decides on the
+// three points whenever one of them lies within tol of the other edge's line. (Seeds 19, 205,
+// 226 and 260 of the same family leave a point 1.25-1.4 tol outside a merged edge, before and
+// after: docs/known_hull_bugs.md, session 15.)
+TEST(QuickhullVsQhull, Float2DShortEdgesMerge) {
+  for (const unsigned seed : {3u, 13u, 16u, 37u, 500u}) {
+    std::mt19937 rng(seed);
+    const Eigen::MatrixXd p = sphere_points(2, 400, rng);
+    expect_matches_qhull<float, 2>(p, "circle 400 (float) seed " + std::to_string(seed),
+                                   float_compare_options());
+  }
+}
 
 TEST(QuickhullVsQhull, ThreeDLarge) {
   std::mt19937 rng{kSeed};

@@ -498,10 +498,13 @@ class QuickhullWorkspace {
         const Real da = engine_.distance(g, engine_.point(engine_.fverts(f)[k]));
         const Real db = engine_.distance(f, engine_.point(engine_.fverts(g)[l]));
         if (std::abs(da) <= tol && std::abs(db) <= tol) return true;
-        // nearly parallel planes: decide on the d+1 points with a well-conditioned plane
+        // nearly parallel planes, or one vertex within tol of the other's plane (a short
+        // simplex next to a long one: the short one's plane is the ill-determined one):
+        // decide on the d+1 points with a well-conditioned plane
         Real cosang = 0;
         for (int i = 0; i < d; ++i) cosang += engine_.fnormal(f)[i] * engine_.fnormal(g)[i];
-        return cosang > 1 - 1e-6 && pair_coplanar(f, k, g, l, d, tol);
+        return (cosang > 1 - 1e-6 || std::min(std::abs(da), std::abs(db)) <= tol) &&
+               pair_coplanar(f, k, g, l, d, tol);
       });
     }
     const Real* c = engine_.interior();
@@ -688,7 +691,16 @@ class QuickhullWorkspace {
       for (int g = 0; g < num_groups; ++g) {
         int extreme = 0;
         for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) extreme += redundant_[gv_[t]] ? 0 : 1;
-        if (!gflat_[static_cast<std::size_t>(g)] && extreme >= d) continue;
+        bool flat = gflat_[static_cast<std::size_t>(g)] != 0;
+        // a seeded group that lost a vertex to step 5 and whose extreme vertices lie within
+        // tol of a (d-2)-flat (a sliver whose apex is not extreme): a fragment too
+        if (!flat && seeded && extreme >= d && extreme < gvbegin_[g + 1] - gvbegin_[g]) {
+          span_idx_.clear();
+          for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t)
+            if (!redundant_[gv_[t]]) span_idx_.push_back(gv_[t]);
+          flat = !points_span(span_idx_.data(), extreme, d - 1, tol);
+        }
+        if (!flat && extreme >= d) continue;
         if (split_[static_cast<std::size_t>(gsimp_[group_begin_[g]])]) continue;
         const int target = same_plane_group(g, d, tol);
         if (target < 0) continue;
