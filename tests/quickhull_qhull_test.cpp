@@ -22,15 +22,18 @@ TEST(QuickhullVsQhull, Random3D) { differential_random_sets<3>(3, {4, 10, 100, 1
 TEST(QuickhullVsQhull, Coplanar2D) { differential_coplanar_sets<2>(2, kSeed); }
 TEST(QuickhullVsQhull, Coplanar3D) { differential_coplanar_sets<3>(3, kSeed); }
 
-// Found by a sweep in session 15: float hulls of 400 random points on the unit circle left a
-// short edge next to a long one unmerged although the long edge's line holds the short edge's
-// far vertex within tol (the checker: adjacent facets coplanar within tol/2), on 47 of 300
-// seeds. The short edge's line is the ill-determined one, so the 2-D merge now decides on the
-// three points whenever one of them lies within tol of the other edge's line. (Seeds 19, 205,
-// 226 and 260 of the same family leave a point 1.25-1.4 tol outside a merged edge, before and
-// after: docs/known_hull_bugs.md, session 15.)
-TEST(QuickhullVsQhull, Float2DShortEdgesMerge) {
-  for (const unsigned seed : {3u, 13u, 16u, 37u, 500u}) {
+// Found by a sweep in session 15, float hulls of 400 random points on the unit circle:
+// - a short edge next to a long one stayed unmerged although the long edge's line holds the
+//   short edge's far vertex within tol (the checker: adjacent facets coplanar within tol/2), on
+//   47 of 300 seeds (e.g. 3, 13, 16, 37). The short edge's line is the ill-determined one, so
+//   the 2-D merge now decides on the three points whenever one lies within tol of the other
+//   edge's line;
+// - on 4 of 300 (19, 205, 226, 260) a point was 1.25-1.4 tol outside an unmerged edge whose
+//   engine plane had been inherited from its long neighbour (docs/quickhull.md step 3): the
+//   output took the line through the edge's two vertices instead. A single simplex now
+//   reports its engine plane, which holds every point within tol (bug B12).
+TEST(QuickhullVsQhull, Float2DShortEdges) {
+  for (const unsigned seed : {3u, 13u, 16u, 37u, 19u, 205u, 226u, 260u}) {
     std::mt19937 rng(seed);
     const Eigen::MatrixXd p = sphere_points(2, 400, rng);
     expect_matches_qhull<float, 2>(p, "circle 400 (float) seed " + std::to_string(seed),

@@ -578,10 +578,11 @@ class QuickhullWorkspace {
         } else if (exact_facets) {
           // an exact facet: the hyperplane through its seed simplex (exactly independent)
           exact_facet_normal(simp_[seed], d, nrm);
-        } else if (exact || (m == d && split_[static_cast<std::size_t>(gsimp_[group_begin_[g]])])) {
-          // an exact hull's group, or a simplex split off a non-coplanar group (below): the
-          // engine plane, which holds every point within tol, not the plane through its
-          // vertices (a sliver's may tilt)
+        } else if (exact || m == d) {
+          // an exact hull's group, or a single simplex (unmerged, or split off a non-coplanar
+          // group below): the engine plane, which holds every point within tol, not the plane
+          // through its vertices (a sliver's may tilt; so may a short 2-D edge whose engine
+          // plane was inherited from its long neighbour: a point 1.4 tol outside, bug B12)
           const Real* ne = engine_.fnormal(simp_[seed]);
           for (int i = 0; i < d; ++i) nrm[i] = ne[i];
         } else {
