@@ -108,6 +108,28 @@ TEST(QuickhullVsQhullDegenerate, NoisyCubeFaceFragmentJoinsItsFacet) {
                                      /*check_ridges=*/false);
 }
 
+// Bug B13 (found by a sweep in session 15): 4-D cube corners plus face points with noise
+// 1e-12 (~30 tol). On seeds 200, 204, 219 and 252 two adjacent facets met in a ridge flat or
+// reflex within tol/2 (each had a vertex up to 0.83 tol above the other's plane, the
+// checker's coplanar neighbours); one plane holds their union within 0.84 tol. Step 6 now
+// joins such pairs where fit_union() allows, also on noisy input. (Seed 165 keeps two
+// non-adjacent facets on one hyperplane: docs/known_hull_bugs.md.)
+TEST(QuickhullVsQhullDegenerate, NoisyCubeFacetsMeetingFlatAreOneFacet) {
+  for (const unsigned seed : {200u, 204u, 219u, 252u}) {
+    std::mt19937 rng(seed);
+    const Eigen::MatrixXd corners = cube_surface_points(4, 0, rng);
+    const Eigen::MatrixXd cloud = near_coplanar_points(4, 80, rng, 1e-12);
+    Eigen::MatrixXd p(4, corners.cols() + cloud.cols());
+    p << corners, cloud;
+    HullCompareOptions o;
+    o.exact_structure = false;
+    o.volume_tolerance = 1e-6;
+    o.epsilon_tolerance = 1e-6;
+    expect_matches_qhull<double, kDyn>(p, "4-D noisy cube seed " + std::to_string(seed), o,
+                                       /*check_ridges=*/false);
+  }
+}
+
 TEST(QuickhullVsQhullDegenerate, RankDeficient) {
   std::mt19937 rng{kSeed + 2};
   for (int d = 2; d <= 6; ++d) {

@@ -688,7 +688,10 @@ class QuickhullWorkspace {
       // where step 5's first pass dropped a vertex on d or more facets (noise at the
       // tolerance scale): there the plane fits cost 25-45 % of a 4-D/5-D hull.
       if (pass == 0) noisy = span_dropped;
-      if (seeded && !noisy && merge_overlapping(num_groups, d, tol)) merged = true;
+      // On noisy tolerance-based input (d >= 4) only the flat or reflex ridges are tried
+      // (rare; bug B13).
+      if (seeded && (!noisy || (d >= 4 && !exact)) && merge_overlapping(num_groups, d, tol, !noisy))
+        merged = true;
       for (int g = 0; g < num_groups; ++g) {
         int extreme = 0;
         for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) extreme += redundant_[gv_[t]] ? 0 : 1;
@@ -929,6 +932,22 @@ class QuickhullWorkspace {
     for (int i = 0; i < d; ++i) nrm[i] *= nn;
   }
 
+  /// Whether no extreme vertex of group h lies more than `depth` below group g's plane.
+  bool coplanar_within(int h, int g, int d, Real depth) const {
+    using LD = long double;
+    const LD* n = gnormal_.data() + static_cast<std::size_t>(g) * d;
+    const LD b = goffset_[static_cast<std::size_t>(g)];
+    for (int t = gvbegin_[h]; t < gvbegin_[h + 1]; ++t) {
+      const int v = gv_[t];
+      if (redundant_[v]) continue;
+      const Real* x = engine_.point(v);
+      LD e = -b;
+      for (int i = 0; i < d; ++i) e += n[i] * static_cast<LD>(x[i]);
+      if (e < -static_cast<LD>(depth)) return false;
+    }
+    return true;
+  }
+
   /// Step 6: joins a group with the adjacent groups whose extreme vertices it shares on a
   /// (d-1)-flat (by more than tol). Two facets of a convex polytope meet in a face of
   /// dimension d - 2 at most; sharing a full-dimensional piece means the groups overlap, as
@@ -938,7 +957,7 @@ class QuickhullWorkspace {
   /// coplanar with it joining too). The joined group takes that plane. True if any were
   /// joined. O(S·d) plus the shared vertex lists when nothing overlaps; the span test runs
   /// only for neighbours sharing d or more extreme vertices.
-  bool merge_overlapping(int num_groups, int d, Real tol) {
+  bool merge_overlapping(int num_groups, int d, Real tol, bool overlaps) {
     using LD = long double;
     bool merged = false;
     failed_.clear();
@@ -975,7 +994,13 @@ class QuickhullWorkspace {
             }
           }
           const int m = static_cast<int>(span_idx_.size());
-          if (m >= d && points_span(span_idx_.data(), m, d - 1, tol)) over_.push_back(h);
+          if (overlaps && m >= d && points_span(span_idx_.data(), m, d - 1, tol)) {
+            over_.push_back(h);
+          } else if (coplanar_within(h, g, d, tol / 2) || coplanar_within(g, h, d, tol / 2)) {
+            // one has no vertex more than tol/2 below the other's plane: their ridge is
+            // flat or reflex within tol, so they are not two facets either (bug B13)
+            over_.push_back(h);
+          }
         }
       }
       if (over_.empty()) continue;
