@@ -956,7 +956,10 @@ class QuickhullWorkspace {
   /// within 0.75 tol of it, no input point more than tol above it, and every adjacent group
   /// coplanar with it joining too). The joined group takes that plane. True if any were
   /// joined. O(S·d) plus the shared vertex lists when nothing overlaps; the span test runs
-  /// only for neighbours sharing d or more extreme vertices.
+  /// only for neighbours sharing d or more extreme vertices. Adjacent groups of which one has
+  /// no extreme vertex more than tol/2 below the other's plane (a ridge flat or reflex within
+  /// tol, bug B13) are tried the same way. `overlaps = false` (noisy input) leaves out the
+  /// overlap trigger and its span tests, and keeps that one.
   bool merge_overlapping(int num_groups, int d, Real tol, bool overlaps) {
     using LD = long double;
     bool merged = false;
