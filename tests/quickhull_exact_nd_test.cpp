@@ -128,7 +128,7 @@ TEST(ExactOrientationNd, DoubleDoubleFilterDecidesOnlyWhenRight) {
   std::uniform_real_distribution<double> u(-1, 1);
   ExactOrientation orient;
   for (int d = 2; d <= 6; ++d) {
-    int open = 0, dd_decided = 0, checked = 0;
+    int open = 0, dd_decided = 0;
     for (int trial = 0; trial < 400; ++trial) {
       std::vector<std::vector<double>> x(static_cast<std::size_t>(d + 1),
                                          std::vector<double>(static_cast<std::size_t>(d)));
@@ -156,13 +156,11 @@ TEST(ExactOrientationNd, DoubleDoubleFilterDecidesOnlyWhenRight) {
       const int dd = ExactOrientation::dd_filtered_sign(d, rows);
       ASSERT_TRUE(dd == 0 || dd == exact) << "d " << d << " trial " << trial;
       ASSERT_TRUE(filtered == 0 || filtered == exact) << "d " << d << " trial " << trial;
-      ++checked;
       if (kind <= 1 && filtered == 0 && exact != 0) {
         ++open;
         dd_decided += dd != 0 ? 1 : 0;
       }
     }
-    EXPECT_EQ(checked, 400);
     EXPECT_GT(open, 100) << "d " << d;  // the double filter leaves these open
     EXPECT_GE(dd_decided, 0.9 * open) << "d " << d << ": " << dd_decided << " of " << open;
   }

@@ -128,9 +128,8 @@ void float_rounded_structure(unsigned seed, int count, int stride) {
     const auto hull = quickhull<double, 6>(Eigen::Matrix<double, 6, Eigen::Dynamic>(w));
     if (!q.ok() || hull.status() != HullStatus::kOk) continue;
     const std::vector<int> rep = detail::duplicate_representatives(w);
-    std::set<std::vector<int>> ours, theirs;
-    for (const auto& f : hull.facet_vertices()) ours.insert(detail::canonical(f, rep));
-    for (const auto& f : q.facet_vertices) theirs.insert(detail::canonical(f, rep));
+    const auto ours = detail::canonical_facet_sets(hull.facet_vertices(), rep);
+    const auto theirs = detail::canonical_facet_sets(q.facet_vertices, rep);
     EXPECT_TRUE(ours == theirs) << what << ": " << ours.size() << " vs " << theirs.size()
                                 << " distinct facet vertex sets";
   }

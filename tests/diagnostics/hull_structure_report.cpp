@@ -171,11 +171,8 @@ void b7_vs_qhull() {
       if (hull.status() != HullStatus::kOk || !q.ok()) continue;
       ++sets;
       const std::vector<int> rep = graspkit::test::detail::duplicate_representatives(wd);
-      std::set<std::vector<int>> ours, theirs;
-      for (const auto& f : hull.facet_vertices())
-        ours.insert(graspkit::test::detail::canonical(f, rep));
-      for (const auto& f : q.facet_vertices)
-        theirs.insert(graspkit::test::detail::canonical(f, rep));
+      const auto ours = graspkit::test::detail::canonical_facet_sets(hull.facet_vertices(), rep);
+      const auto theirs = graspkit::test::detail::canonical_facet_sets(q.facet_vertices, rep);
       facets += static_cast<long>(ours.size());
       long a = 0, b = 0;
       for (const auto& f : ours) a += theirs.count(f) ? 0 : 1;

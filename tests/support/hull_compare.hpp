@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -90,6 +91,15 @@ inline std::vector<int> canonical(const std::vector<int>& s, const std::vector<i
   std::sort(r.begin(), r.end());
   r.erase(std::unique(r.begin(), r.end()), r.end());
   return r;
+}
+
+/// The facet vertex lists made canonical() (duplicates identified), as a set: hulls that pick
+/// different copies of a duplicated point compare equal.
+inline std::set<std::vector<int>> canonical_facet_sets(const std::vector<std::vector<int>>& fv,
+                                                       const std::vector<int>& rep) {
+  std::set<std::vector<int>> out;
+  for (const auto& f : fv) out.insert(canonical(f, rep));
+  return out;
 }
 
 }  // namespace detail

@@ -932,20 +932,27 @@ class QuickhullWorkspace {
     for (int i = 0; i < d; ++i) nrm[i] *= nn;
   }
 
+  /// Whether one of the m points idx (only the extreme ones with `extreme_only`) lies more
+  /// than `depth` below the plane nrmᵀx = off (long double).
+  bool any_below(const int* idx, int m, const long double* nrm, long double off, int d,
+                 long double depth, bool extreme_only) const {
+    using LD = long double;
+    for (int t = 0; t < m; ++t) {
+      if (extreme_only && redundant_[idx[t]]) continue;
+      const Real* x = engine_.point(idx[t]);
+      LD e = -off;
+      for (int i = 0; i < d; ++i) e += nrm[i] * static_cast<LD>(x[i]);
+      if (-e > depth) return true;
+    }
+    return false;
+  }
+
   /// Whether no extreme vertex of group h lies more than `depth` below group g's plane.
   bool coplanar_within(int h, int g, int d, Real depth) const {
-    using LD = long double;
-    const LD* n = gnormal_.data() + static_cast<std::size_t>(g) * d;
-    const LD b = goffset_[static_cast<std::size_t>(g)];
-    for (int t = gvbegin_[h]; t < gvbegin_[h + 1]; ++t) {
-      const int v = gv_[t];
-      if (redundant_[v]) continue;
-      const Real* x = engine_.point(v);
-      LD e = -b;
-      for (int i = 0; i < d; ++i) e += n[i] * static_cast<LD>(x[i]);
-      if (e < -static_cast<LD>(depth)) return false;
-    }
-    return true;
+    return !any_below(gv_.data() + gvbegin_[h], gvbegin_[h + 1] - gvbegin_[h],
+                      gnormal_.data() + static_cast<std::size_t>(g) * d,
+                      goffset_[static_cast<std::size_t>(g)], d, static_cast<long double>(depth),
+                      true);
   }
 
   /// Step 6: joins a group with the adjacent groups whose extreme vertices it shares on a
@@ -1130,22 +1137,12 @@ class QuickhullWorkspace {
           nmark_[h] = stamp_;
           // distinct if some vertex of h lies more than tol/2 under the union's plane and
           // some vertex of the union more than tol/2 under h's plane
-          bool deep_h = false;
-          for (int q = gvbegin_[h]; q < gvbegin_[h + 1] && !deep_h; ++q) {
-            const Real* x = engine_.point(gv_[q]);
-            LD e = -off;
-            for (int i = 0; i < d; ++i) e += nrm[i] * static_cast<LD>(x[i]);
-            deep_h = -e > half;
-          }
-          bool deep_u = false;
-          const LD* nh = gnormal_.data() + static_cast<std::size_t>(h) * d;
-          const LD oh = goffset_[static_cast<std::size_t>(h)];
-          for (std::size_t q = 0; q < span_idx_.size() && deep_h && !deep_u; ++q) {
-            const Real* x = engine_.point(span_idx_[q]);
-            LD e = -oh;
-            for (int i = 0; i < d; ++i) e += nh[i] * static_cast<LD>(x[i]);
-            deep_u = -e > half;
-          }
+          const bool deep_h = any_below(gv_.data() + gvbegin_[h], gvbegin_[h + 1] - gvbegin_[h],
+                                        nrm, off, d, half, false);
+          const bool deep_u =
+              deep_h && any_below(span_idx_.data(), static_cast<int>(span_idx_.size()),
+                                  gnormal_.data() + static_cast<std::size_t>(h) * d,
+                                  goffset_[static_cast<std::size_t>(h)], d, half, false);
           if (deep_h && deep_u) continue;
           if (cannot_join(h)) return -1;
           cand_.push_back(h);
