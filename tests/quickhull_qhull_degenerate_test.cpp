@@ -112,10 +112,12 @@ TEST(QuickhullVsQhullDegenerate, NoisyCubeFaceFragmentJoinsItsFacet) {
 // 1e-12 (~30 tol). On seeds 200, 204, 219 and 252 two adjacent facets met in a ridge flat or
 // reflex within tol/2 (each had a vertex up to 0.83 tol above the other's plane, the
 // checker's coplanar neighbours); one plane holds their union within 0.84 tol. Step 6 now
-// joins such pairs where fit_union() allows, also on noisy input. (Seed 165 keeps two
-// non-adjacent facets on one hyperplane: docs/known_hull_bugs.md.)
+// joins such pairs where fit_union() allows, also on noisy input. On seed 165 two adjacent
+// facets sharing five vertices lay on one hyperplane (session 16): their common vertices sat
+// up to 0.99 tol below the seed planes and hid the flat ridge; the trigger now looks only at
+// the vertices one group has and the other lacks.
 TEST(QuickhullVsQhullDegenerate, NoisyCubeFacetsMeetingFlatAreOneFacet) {
-  for (const unsigned seed : {200u, 204u, 219u, 252u}) {
+  for (const unsigned seed : {165u, 200u, 204u, 219u, 252u}) {
     std::mt19937 rng(seed);
     const Eigen::MatrixXd corners = cube_surface_points(4, 0, rng);
     const Eigen::MatrixXd cloud = near_coplanar_points(4, 80, rng, 1e-12);

@@ -947,12 +947,11 @@ class QuickhullWorkspace {
     return false;
   }
 
-  /// Whether no extreme vertex of group h lies more than `depth` below group g's plane.
-  bool coplanar_within(int h, int g, int d, Real depth) const {
-    return !any_below(gv_.data() + gvbegin_[h], gvbegin_[h + 1] - gvbegin_[h],
-                      gnormal_.data() + static_cast<std::size_t>(g) * d,
-                      goffset_[static_cast<std::size_t>(g)], d, static_cast<long double>(depth),
-                      true);
+  /// Whether none of the points `idx` lies more than `depth` below group g's plane.
+  bool coplanar_within(const std::vector<int>& idx, int g, int d, Real depth) const {
+    return !any_below(
+        idx.data(), static_cast<int>(idx.size()), gnormal_.data() + static_cast<std::size_t>(g) * d,
+        goffset_[static_cast<std::size_t>(g)], d, static_cast<long double>(depth), false);
   }
 
   /// Step 6: joins a group with the adjacent groups whose extreme vertices it shares on a
@@ -965,8 +964,9 @@ class QuickhullWorkspace {
   /// joined. O(S·d) plus the shared vertex lists when nothing overlaps; the span test runs
   /// only for neighbours sharing d or more extreme vertices. Adjacent groups of which one has
   /// no extreme vertex more than tol/2 below the other's plane (a ridge flat or reflex within
-  /// tol, bug B13) are tried the same way. `overlaps = false` (noisy input) leaves out the
-  /// overlap trigger and its span tests, and keeps that one.
+  /// tol, bug B13) are tried the same way; only the vertices the other group lacks count, as
+  /// common vertices may lie up to tol below either seed plane. `overlaps = false` (noisy input)
+  /// leaves out the overlap trigger and its span tests, and keeps that one.
   bool merge_overlapping(int num_groups, int d, Real tol, bool overlaps) {
     using LD = long double;
     bool merged = false;
@@ -987,15 +987,20 @@ class QuickhullWorkspace {
           gmark_[h] = g;
           if (cannot_join(h)) continue;
           // their common extreme vertices (sorted lists; d - 1 of them on a proper ridge)
+          // and the extreme vertices of each that the other lacks
           span_idx_.clear();
+          only_g_.clear();
+          only_h_.clear();
           const int* i = gv_.data() + gvbegin_[g];
           const int* ie = gv_.data() + gvbegin_[g + 1];
           const int* j = gv_.data() + gvbegin_[h];
           const int* je = gv_.data() + gvbegin_[h + 1];
-          while (i != ie && j != je) {
-            if (*i < *j) {
+          while (i != ie || j != je) {
+            if (j == je || (i != ie && *i < *j)) {
+              if (!redundant_[*i]) only_g_.push_back(*i);
               ++i;
-            } else if (*j < *i) {
+            } else if (i == ie || *j < *i) {
+              if (!redundant_[*j]) only_h_.push_back(*j);
               ++j;
             } else {
               if (!redundant_[*i]) span_idx_.push_back(*i);
@@ -1006,7 +1011,8 @@ class QuickhullWorkspace {
           const int m = static_cast<int>(span_idx_.size());
           if (overlaps && m >= d && points_span(span_idx_.data(), m, d - 1, tol)) {
             over_.push_back(h);
-          } else if (coplanar_within(h, g, d, tol / 2) || coplanar_within(g, h, d, tol / 2)) {
+          } else if (coplanar_within(only_h_, g, d, tol / 2) ||
+                     coplanar_within(only_g_, h, d, tol / 2)) {
             // one has no vertex more than tol/2 below the other's plane: their ridge is
             // flat or reflex within tol, so they are not two facets either (bug B13)
             over_.push_back(h);
@@ -1885,6 +1891,7 @@ class QuickhullWorkspace {
   std::vector<unsigned> nmark_;  // join_coplanar_neighbours: per group, the stamp of its visit
   unsigned stamp_ = 0;
   std::vector<int> over_;                 // merge_overlapping: a group's overlapping neighbours
+  std::vector<int> only_g_, only_h_;      // merge_overlapping: extreme vertices of one group only
   std::vector<unsigned char> joined_;     // merge_overlapping: per group, joined in this pass
   std::vector<unsigned char> fit_;        // per root simplex: its group takes fitn_/fito_
   std::vector<long double> fitn_, fito_;  // merge_overlapping: fitted plane per root
