@@ -108,6 +108,23 @@ TEST(QuickhullVsQhullDegenerate, NoisyCubeFaceFragmentJoinsItsFacet) {
                                      /*check_ridges=*/false);
 }
 
+// 4-D cube corners followed by 80 face points with uniform noise of amplitude `noise`, from
+// std::mt19937(seed), against Qhull and the checker without the ridge rule (thin features).
+void expect_noisy_cube_matches_qhull(unsigned seed, double noise) {
+  std::mt19937 rng(seed);
+  const Eigen::MatrixXd corners = cube_surface_points(4, 0, rng);
+  const Eigen::MatrixXd cloud = near_coplanar_points(4, 80, rng, noise);
+  Eigen::MatrixXd p(4, corners.cols() + cloud.cols());
+  p << corners, cloud;
+  HullCompareOptions o;
+  o.exact_structure = false;
+  o.volume_tolerance = 1e-6;
+  o.epsilon_tolerance = 1e-6;
+  expect_matches_qhull<double, kDyn>(
+      p, "4-D noisy cube seed " + std::to_string(seed) + " noise " + sci(noise), o,
+      /*check_ridges=*/false);
+}
+
 // Bug B13 (found by a sweep in session 15): 4-D cube corners plus face points with noise
 // 1e-12 (~30 tol). On seeds 200, 204, 219 and 252 two adjacent facets met in a ridge flat or
 // reflex within tol/2 (each had a vertex up to 0.83 tol above the other's plane, the
@@ -117,19 +134,17 @@ TEST(QuickhullVsQhullDegenerate, NoisyCubeFaceFragmentJoinsItsFacet) {
 // up to 0.99 tol below the seed planes and hid the flat ridge; the trigger now looks only at
 // the vertices one group has and the other lacks.
 TEST(QuickhullVsQhullDegenerate, NoisyCubeFacetsMeetingFlatAreOneFacet) {
-  for (const unsigned seed : {165u, 200u, 204u, 219u, 252u}) {
-    std::mt19937 rng(seed);
-    const Eigen::MatrixXd corners = cube_surface_points(4, 0, rng);
-    const Eigen::MatrixXd cloud = near_coplanar_points(4, 80, rng, 1e-12);
-    Eigen::MatrixXd p(4, corners.cols() + cloud.cols());
-    p << corners, cloud;
-    HullCompareOptions o;
-    o.exact_structure = false;
-    o.volume_tolerance = 1e-6;
-    o.epsilon_tolerance = 1e-6;
-    expect_matches_qhull<double, kDyn>(p, "4-D noisy cube seed " + std::to_string(seed), o,
-                                       /*check_ridges=*/false);
-  }
+  for (const unsigned seed : {165u, 200u, 204u, 219u, 252u})
+    expect_noisy_cube_matches_qhull(seed, 1e-12);
+}
+
+// Bug B14 (found by a sweep in session 16): the same family with noise 1e-13 (~3 tol). On 24
+// of 300 seeds a facet listed a vertex 1.2-7 tol below its plane. Step 6 joins groups three
+// ways in one pass (equal planes, fitted overlaps, fragments), each on the groups of the
+// pass; one join then moved a union-find class that another had grown, with vertices its
+// test had not seen. A group changed in the pass is now left to the next pass.
+TEST(QuickhullVsQhullDegenerate, OneJoinPerGroupAndPass) {
+  for (const unsigned seed : {8u, 47u, 105u, 164u}) expect_noisy_cube_matches_qhull(seed, 1e-13);
 }
 
 TEST(QuickhullVsQhullDegenerate, RankDeficient) {

@@ -682,6 +682,10 @@ class QuickhullWorkspace {
       // 0.95-1 tol below the shared plane in float grasp hulls, session 15). Until session 15
       // only where step 5 dropped a vertex on d or more facets; on float grasp sets of other
       // seeds (9000 #15, 9003 #2) the split groups were reported as facets on one hyperplane.
+      // Each join below sees the groups of this pass; joined_ keeps one from acting on a
+      // union-find class that another changed in this pass (bug B14): 1 = the group grew
+      // and kept its plane, 2 = its plane or class changed. Steps 2-5 redo the groups.
+      joined_.assign(static_cast<std::size_t>(num_groups), 0);
       if (seeded && !exact) merged = merge_equal_planes(d);
       // Groups that share a full-dimensional piece of extreme vertices overlap (nearly
       // coplanar groups folded over each other): one facet where one plane holds them. Not
@@ -706,8 +710,11 @@ class QuickhullWorkspace {
         }
         if (!flat && extreme >= d) continue;
         if (split_[static_cast<std::size_t>(gsimp_[group_begin_[g]])]) continue;
+        // (a fragment that grew or moved in this pass may hold vertices the test below does
+        // not see; a target whose plane changed is not the plane it tests)
+        if (joined_[static_cast<std::size_t>(g)]) continue;
         const int target = same_plane_group(g, d, tol);
-        if (target < 0) continue;
+        if (target < 0 || joined_[static_cast<std::size_t>(target)] == 2) continue;
         const int ra = find(gsimp_[group_begin_[g]]), rb = find(gsimp_[group_begin_[target]]);
         if (ra != rb) {
           // (a seeded group's root is the seed whose plane the group takes: the target's)
@@ -716,6 +723,9 @@ class QuickhullWorkspace {
           else
             parent_[std::max(ra, rb)] = std::min(ra, rb);
           fold_[static_cast<std::size_t>(ra)] = 1;  // fragments overlap their facet
+          joined_[static_cast<std::size_t>(g)] = 2;
+          joined_[static_cast<std::size_t>(target)] =
+              std::max<unsigned char>(joined_[static_cast<std::size_t>(target)], 1);
           merged = true;
         }
       }
@@ -973,7 +983,6 @@ class QuickhullWorkspace {
     failed_.clear();
     const std::size_t ng = static_cast<std::size_t>(num_groups);
     gmark_.assign(ng, -1);
-    joined_.assign(ng, 0);
     for (int g = 0; g < num_groups; ++g) {
       // (pairs are found from the side of the group with more than d vertices: two adjacent
       // simplices share d - 1)
@@ -1049,9 +1058,9 @@ class QuickhullWorkspace {
       for (const int h : cand_) {
         const int rh = find(gsimp_[group_begin_[h]]);
         if (rh != root) parent_[rh] = root;
-        joined_[static_cast<std::size_t>(h)] = 1;
+        joined_[static_cast<std::size_t>(h)] = 2;
       }
-      joined_[static_cast<std::size_t>(g)] = 1;
+      joined_[static_cast<std::size_t>(g)] = 2;
       fitn_.resize(simp_.size() * static_cast<std::size_t>(d));
       fito_.resize(simp_.size());
       fit_[static_cast<std::size_t>(root)] = 1;
@@ -1177,6 +1186,8 @@ class QuickhullWorkspace {
         const int ra = find(a), rb = find(b);
         if (ra == rb) continue;
         parent_[rb] = ra;  // a seeded group's root is its seed: ra's plane, equal to rb's
+        joined_[static_cast<std::size_t>(ga)] = 1;
+        joined_[static_cast<std::size_t>(gb)] = 1;
         merged = true;
       }
     }
@@ -1892,7 +1903,7 @@ class QuickhullWorkspace {
   unsigned stamp_ = 0;
   std::vector<int> over_;                 // merge_overlapping: a group's overlapping neighbours
   std::vector<int> only_g_, only_h_;      // merge_overlapping: extreme vertices of one group only
-  std::vector<unsigned char> joined_;     // merge_overlapping: per group, joined in this pass
+  std::vector<unsigned char> joined_;     // step 6: per group, 1 grew, 2 plane changed this pass
   std::vector<unsigned char> fit_;        // per root simplex: its group takes fitn_/fito_
   std::vector<long double> fitn_, fito_;  // merge_overlapping: fitted plane per root
   std::vector<Real> sdet_;                // oriented_volume: signed cone of each simplex
