@@ -147,6 +147,31 @@ TEST(QuickhullVsQhullDegenerate, OneJoinPerGroupAndPass) {
   for (const unsigned seed : {8u, 47u, 105u, 164u}) expect_noisy_cube_matches_qhull(seed, 1e-13);
 }
 
+// Bug B15 (found by a sweep in session 16): an insertion that is not ambiguous (the point
+// more than tol above every deleted facet, more than tol below every kept one) is committed
+// without testing its cone for convexity, yet over a horizon reflex within tol the cone can
+// be reflex by more than tol. Seed 215 of the 1e-13 family had points 11 and 23 1.6 and
+// 1.1 tol outside two facets. The build now checks every ridge of its simplicial surface
+// once at the end, and a reflex one sends it through the repair pass.
+TEST(QuickhullVsQhullDegenerate, ReflexConeIsRepaired) {
+  expect_noisy_cube_matches_qhull(215, 1e-13);
+}
+
+// The same defect in the simplicial hull (merge_coplanar = false) of the 6-D noisy cube
+// surface of the benchmarks: a point 44 tol above a simplex, where the merged facets had
+// hidden it (their planes are refitted).
+TEST(QuickhullVsQhullDegenerate, UnmergedNoisySimplicesContainEveryPoint) {
+  std::mt19937 rng{3};
+  const Eigen::MatrixXd p = near_coplanar_points(6, 120, rng, 1e-13);
+  QuickhullOptions<double> opt;
+  opt.merge_coplanar = false;
+  const auto h = quickhull<double, kDyn>(p, opt);
+  ASSERT_EQ(h.status(), HullStatus::kOk);
+  EXPECT_EQ(h.num_facets(), h.num_simplices());
+  const Eigen::MatrixXd excess = (h.normals().transpose() * p).colwise() - h.offsets();
+  EXPECT_LE(excess.maxCoeff(), 1.01 * h.tolerance()) << "tol " << h.tolerance();
+}
+
 TEST(QuickhullVsQhullDegenerate, RankDeficient) {
   std::mt19937 rng{kSeed + 2};
   for (int d = 2; d <= 6; ++d) {

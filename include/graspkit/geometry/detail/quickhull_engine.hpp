@@ -143,6 +143,10 @@ class QuickhullEngine {
           if (fhead_[f0] >= 0) pending_.push_back(f0);
         }
       }
+      // A cone that was not ambiguous is not tested for convexity (cone_convex()), yet over a
+      // horizon reflex within tol it can be reflex by more than tol: a vertex more than tol
+      // above a neighbouring facet (bug B15, a 4-D noisy cube). The repair pass re-inserts it.
+      if (!dirty_ && round == 0 && !surface_convex()) dirty_ = true;
       if (!dirty_) break;
       dirty_ = false;
       const bool last = round >= kMaxRepairRounds;
@@ -700,6 +704,50 @@ class QuickhullEngine {
         }
       }
     return outside;
+  }
+
+  /// True if every ridge of the simplicial surface is convex within tol: the vertex of each
+  /// facet opposite a ridge lies at most tol above the neighbour's plane, judged by the
+  /// neighbour's engine plane and, where that says no, by the accurate plane through its
+  /// vertices (an inherited or sliver engine plane can be off by more than tol far from its
+  /// vertices). O(F d²).
+  bool surface_convex() const {
+    const int d = dim();
+    for (int f = 0; f < facet_capacity(); ++f) {
+      if (!falive_[f]) continue;
+      const int* nb = fnbrs(f);
+      const int* v = fverts(f);
+      for (int k = 0; k < d; ++k)
+        if (distance(nb[k], point(v[k])) > tol_ && accurate_distance(nb[k], v[k]) > tol_)
+          return false;
+    }
+    return true;
+  }
+
+  /// Distance of point q above the hyperplane through facet f's vertices (accurate_null_vector,
+  /// long-double offset: the mean over the vertices), oriented like f's engine plane.
+  long double accurate_distance(int f, int q) const {
+    const int d = dim();
+    const int* v = fverts(f);
+    const Real* x0 = point(v[0]);
+    Real a[kHullMaxDim * kHullMaxDim];
+    Real n[kHullMaxDim];
+    for (int k = 1; k < d; ++k) {
+      const Real* xk = point(v[k]);
+      for (int i = 0; i < d; ++i) a[(k - 1) * d + i] = xk[i] - x0[i];
+    }
+    householder_null_vector(a, d, n);
+    accurate_null_vector(pts_.data(), d, v, n);
+    long double agree = 0;
+    for (int i = 0; i < d; ++i) agree += static_cast<long double>(n[i]) * fnormal(f)[i];
+    const long double sign = agree < 0 ? -1 : 1;
+    long double b = 0;
+    for (int k = 0; k < d; ++k)
+      for (int i = 0; i < d; ++i) b += static_cast<long double>(n[i]) * point(v[k])[i];
+    b /= d;
+    long double e = -b;
+    for (int i = 0; i < d; ++i) e += static_cast<long double>(n[i]) * point(q)[i];
+    return sign * e;
   }
 
   /// Stamps every vertex of an alive facet in vstamp_ with a fresh stamp (returned) and counts
