@@ -105,6 +105,12 @@ if(GRASPKIT_BUILD_DIAGNOSTICS)
   target_link_libraries(hull_structure_report PRIVATE graspkit::graspkit graspkit_test_support
                         GTest::gtest Qhull::qhull_r)
   graspkit_own_target_flags(hull_structure_report)
+  # seeded near-degenerate families against Qhull and the checker (docs/known_hull_bugs.md)
+  add_executable(hull_sweep diagnostics/hull_sweep.cpp)
+  target_include_directories(hull_sweep PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(hull_sweep PRIVATE graspkit::graspkit graspkit_test_support GTest::gtest
+                        Qhull::qhull_r)
+  graspkit_own_target_flags(hull_sweep)
 endif()
 
 # Every public header compiles on its own (a compile-time check: built in the Release stage,

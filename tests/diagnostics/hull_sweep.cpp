@@ -1,0 +1,191 @@
+// Sweep of seeded near-degenerate families against Qhull and the tolerance checker (a
+// diagnostics tool, not a test: it finds new defects; docs/known_hull_bugs.md, "Session-16
+// sweep"). Built with -DGRASPKIT_BUILD_DIAGNOSTICS=ON.
+//
+//   hull_sweep <family> <first seed> <end seed> [dim noise points]
+//
+// Families:
+//   cube    4-D (or dim) cube corners, then `points` face points with uniform face noise
+//           `noise`, one set per seed (std::mt19937(seed)); defaults 4, 1e-13, 80
+//   nd      d = 3..6, face noise 1e-13 .. 1e-7, with and without the 2^d corners
+//   ndf     nd in float, noise scaled by 1e8
+//   ndrot   nd under a random rotation
+//   grid    rotated grids, 3..5 values per axis, Gaussian noise 0, 1e-13, 1e-11
+//   grasp   random_grasp() streams 9000 + seed, 40 grasps each, in double, float-rounded
+//           double and float
+// Every case is held to the checker without the ridge rule (docs/quickhull.md, "Structure
+// guarantees") and to compare_with_qhull() in its tolerant mode (distance 2 tol, volume and
+// ε to 1e-6); ridge-rule failures are only counted. Failures print the case tag and the first
+// lines of each report. With SWEEP_DUMP=<tag> the case with that tag is written to
+// sweep_case.bin (int32 rows, cols, is_float; then the doubles, column-major).
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <string>
+
+#include "graspkit/geometry/quickhull.hpp"
+#include "support/hull_checker.hpp"
+#include "support/hull_compare.hpp"
+#include "support/point_sets.hpp"
+#include "support/qhull_oracle.hpp"
+#include "support/quickhull_diff.hpp"
+
+namespace {
+
+using graspkit::HullStatus;
+using graspkit::quickhull;
+namespace gt = graspkit::test;
+
+struct Counts {
+  int cases = 0;
+  int failed = 0;        // checker (without the ridge rule) or Qhull comparison
+  int ridge_only = 0;    // only the ridge rule
+  int qhull_failed = 0;  // Qhull stopped with an error
+};
+
+std::string first_lines(const char* text, int lines) {
+  std::string out;
+  int seen = 0;
+  for (const char* c = text; *c; ++c) {
+    if (*c == '\n' && ++seen >= lines) break;
+    out += *c;
+  }
+  return out;
+}
+
+void dump_case(const Eigen::MatrixXd& p, bool is_float) {
+  FILE* f = std::fopen("sweep_case.bin", "wb");
+  if (!f) return;
+  const int header[3] = {static_cast<int>(p.rows()), static_cast<int>(p.cols()), is_float};
+  std::fwrite(header, sizeof(int), 3, f);
+  std::fwrite(p.data(), sizeof(double), static_cast<std::size_t>(p.size()), f);
+  std::fclose(f);
+}
+
+template <typename Scalar, int Dim>
+void run(const Eigen::MatrixXd& in, const std::string& tag, Counts* counts) {
+  constexpr bool kFloat = std::is_same<Scalar, float>::value;
+  const Eigen::Matrix<Scalar, Dim, Eigen::Dynamic> p = in.cast<Scalar>();
+  const Eigen::MatrixXd pd = p.template cast<double>();
+  ++counts->cases;
+  if (const char* want = std::getenv("SWEEP_DUMP"); want && tag == want) {
+    dump_case(pd, kFloat);
+    std::printf("%s: written to sweep_case.bin\n", tag.c_str());
+  }
+  const auto hull = quickhull<Scalar, Dim>(p);
+  const gt::QhullHull q = gt::qhull_hull(pd);
+  if (!q.ok()) {
+    ++counts->qhull_failed;
+    return;
+  }
+  if (hull.status() != HullStatus::kOk) {
+    // (float rank-5 grasp sets: Qhull builds a sliver hull of the rounded values, graspkit's
+    // float tolerance calls them lower-dimensional; see expect_lower_dimensional)
+    ++counts->failed;
+    std::printf("%s: status %d, affine rank %d\n", tag.c_str(), static_cast<int>(hull.status()),
+                hull.affine_rank());
+    return;
+  }
+  gt::HullCheckOptions c = gt::checker_options_for(pd, hull);
+  c.check_ridges = false;
+  const auto checked = gt::check_hull_object(pd, hull, c);
+  gt::HullCompareOptions o = kFloat ? gt::float_compare_options() : gt::HullCompareOptions{};
+  o.exact_structure = false;
+  o.volume_tolerance = std::max(o.volume_tolerance, 1e-6);
+  o.epsilon_tolerance = std::max(o.epsilon_tolerance, 1e-6);
+  o.distance_tolerance = 2.0 * static_cast<double>(hull.tolerance());
+  const auto compared = gt::compare_with_qhull(pd, hull, q, o);
+  if (!checked || !compared) {
+    ++counts->failed;
+    std::printf("%s: %d facets\n", tag.c_str(), static_cast<int>(hull.num_facets()));
+    if (!checked) std::printf("  checker: %s\n", first_lines(checked.message(), 4).c_str());
+    if (!compared) std::printf("  qhull: %s\n", first_lines(compared.message(), 4).c_str());
+    return;
+  }
+  c.check_ridges = true;
+  if (!gt::check_hull_object(pd, hull, c)) ++counts->ridge_only;
+}
+
+Eigen::MatrixXd cube_with_faces(int d, int n, bool corners, double noise, std::mt19937& rng) {
+  const Eigen::MatrixXd c = gt::cube_surface_points(d, 0, rng, corners);
+  const Eigen::MatrixXd q = gt::near_coplanar_points(d, n, rng, noise);
+  Eigen::MatrixXd p(d, c.cols() + q.cols());
+  p << c, q;
+  return p;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 4) {
+    std::fprintf(stderr,
+                 "usage: %s cube|nd|ndf|ndrot|grid|grasp first_seed end_seed [dim noise points]\n",
+                 argv[0]);
+    return 2;
+  }
+  const std::string family = argv[1];
+  const int first = std::atoi(argv[2]), end = std::atoi(argv[3]);
+  Counts counts;
+  for (int s = first; s < end; ++s) {
+    std::mt19937 rng(static_cast<unsigned>(s));
+    if (family == "cube") {
+      const int d = argc > 4 ? std::atoi(argv[4]) : 4;
+      const double noise = argc > 5 ? std::atof(argv[5]) : 1e-13;
+      const int n = argc > 6 ? std::atoi(argv[6]) : 80;
+      run<double, Eigen::Dynamic>(cube_with_faces(d, n, true, noise, rng),
+                                  "cube seed " + std::to_string(s), &counts);
+    } else if (family == "nd" || family == "ndf" || family == "ndrot") {
+      const bool is_float = family == "ndf";
+      for (int d = 3; d <= 6; ++d)
+        for (double noise : {1e-13, 1e-12, 1e-11, 1e-10, 1e-9, 1e-7}) {
+          if (is_float) noise *= 1e8;  // the same scale relative to the float tolerance
+          for (int corners = 0; corners < 2; ++corners) {
+            const int n = d <= 4 ? 80 : d == 5 ? 120 : 160;
+            Eigen::MatrixXd p = cube_with_faces(d, n, corners != 0, noise, rng);
+            if (family == "ndrot") p = gt::random_rotation(d, rng) * p;
+            char tag[160];
+            std::snprintf(tag, sizeof tag, "%s s%d d%d noise %.0e corners %d", family.c_str(), s, d,
+                          noise, corners);
+            if (is_float)
+              run<float, Eigen::Dynamic>(p, tag, &counts);
+            else
+              run<double, Eigen::Dynamic>(p, tag, &counts);
+          }
+        }
+    } else if (family == "grid") {
+      std::normal_distribution<double> gauss(0, 1);
+      for (int d = 2; d <= 5; ++d) {
+        const Eigen::MatrixXd g = gt::grid_points(d, d <= 3 ? 5 : 3);
+        for (const double noise : {0.0, 1e-13, 1e-11}) {
+          Eigen::MatrixXd p = gt::random_rotation(d, rng) * g;
+          for (Eigen::Index j = 0; j < p.cols(); ++j)
+            for (int i = 0; i < d; ++i) p(i, j) += noise * gauss(rng);
+          char tag[120];
+          std::snprintf(tag, sizeof tag, "grid s%d d%d noise %.0e", s, d, noise);
+          run<double, Eigen::Dynamic>(p, tag, &counts);
+        }
+      }
+    } else if (family == "grasp") {
+      std::mt19937 stream(static_cast<unsigned>(9000 + s));
+      for (int i = 0; i < 40; ++i) {
+        const gt::TestGrasp g = gt::random_grasp(stream);
+        const std::string tag =
+            "grasp " + std::to_string(9000 + s) + " #" + std::to_string(i) + " " + g.description;
+        run<double, 6>(g.wrenches, tag, &counts);
+        run<double, 6>(g.wrenches.cast<float>().cast<double>(), tag + " B7", &counts);
+        run<float, 6>(g.wrenches, tag + " float", &counts);
+      }
+    } else {
+      std::fprintf(stderr, "unknown family %s\n", family.c_str());
+      return 2;
+    }
+  }
+  std::printf("%s seeds %d..%d: %d cases, %d failed, %d only the ridge rule, Qhull failed on %d\n",
+              family.c_str(), first, end, counts.cases, counts.failed, counts.ridge_only,
+              counts.qhull_failed);
+  return 0;
+}
