@@ -172,6 +172,27 @@ TEST(QuickhullVsQhullDegenerate, UnmergedNoisySimplicesContainEveryPoint) {
   EXPECT_LE(excess.maxCoeff(), 1.01 * h.tolerance()) << "tol " << h.tolerance();
 }
 
+// Bug B18 (found by a sweep in session 16): a rotated 3-D cube with face noise 1e-10 (about
+// 2000 tol). A facet that is one thin triangle reported the exact build's double plane of
+// that triangle, off by about eps·extent/height: its own vertices lay up to 7 tol below it.
+// An exact build now takes the plane through its seed's vertices in double-double arithmetic
+// where they spread more than tol/64 about the engine plane.
+TEST(QuickhullVsQhullDegenerate, ThinTrianglesOfExactBuildsKeepTheirVertices) {
+  for (const unsigned seed : {203u, 245u}) {
+    std::mt19937 rng(seed);
+    const Eigen::MatrixXd corners = cube_surface_points(3, 0, rng);
+    const Eigen::MatrixXd cloud = near_coplanar_points(3, 80, rng, 1e-10);
+    Eigen::MatrixXd p(3, corners.cols() + cloud.cols());
+    p << corners, cloud;
+    p = random_rotation(3, rng) * p;
+    HullCompareOptions o;
+    o.exact_structure = false;
+    o.volume_tolerance = 1e-6;
+    o.epsilon_tolerance = 1e-6;
+    expect_matches_qhull<double, 3>(p, "rotated 3-D noisy cube seed " + std::to_string(seed), o);
+  }
+}
+
 TEST(QuickhullVsQhullDegenerate, RankDeficient) {
   std::mt19937 rng{kSeed + 2};
   for (int d = 2; d <= 6; ++d) {

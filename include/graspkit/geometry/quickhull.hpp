@@ -585,6 +585,22 @@ class QuickhullWorkspace {
           // plane was inherited from its long neighbour: a point 1.4 tol outside, bug B12)
           const Real* ne = engine_.fnormal(simp_[seed]);
           for (int i = 0; i < d; ++i) nrm[i] = ne[i];
+          // An exact build's engine plane is the double plane of its simplex, off by about
+          // eps·extent/height; a thin simplex above the engine's sliver height can have its
+          // own vertices several tol off it (bug B18, a rotated 3-D cube). Its exact plane is
+          // then taken in double-double arithmetic.
+          if (exact) {
+            const int* sv = engine_.fverts(simp_[seed]);
+            LD slo = 0, shi = 0;
+            long_double_spread(sv, d, d, nrm, &slo, &shi);
+            if (shi - slo > static_cast<LD>(tol) / 64) {
+              LD acc[detail::kHullMaxDim];
+              accurate_normal(sv, d, acc);
+              LD agree = 0;
+              for (int i = 0; i < d; ++i) agree += acc[i] * nrm[i];
+              for (int i = 0; i < d; ++i) nrm[i] = agree < 0 ? -acc[i] : acc[i];
+            }
+          }
         } else {
           int sub[detail::kHullMaxDim] = {};
           if (m == d) {
