@@ -208,10 +208,7 @@ std::vector<NearCoplanarCase> near_coplanar_cases() {
   std::vector<NearCoplanarCase> out;
   for (double noise : {1e-15, 1e-13, 1e-10}) {
     for (int d : {3, 4}) {
-      Eigen::MatrixXd c = cube_surface_points(d, 0, rng);
-      Eigen::MatrixXd q = near_coplanar_points(d, 30, rng, noise);
-      Eigen::MatrixXd p(d, c.cols() + q.cols());
-      p << c, q;
+      const Eigen::MatrixXd p = cube_with_noisy_faces(d, 30, rng, noise);
       out.push_back({std::to_string(d) + "-D near-coplanar noise " + sci(noise), noise, d, p});
     }
   }

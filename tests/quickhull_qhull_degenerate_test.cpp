@@ -38,11 +38,7 @@ TEST(QuickhullVsQhullDegenerate, NearCoplanarClusters) {
   for (int d = 2; d <= 5; ++d) {
     for (double noise : {1e-14, 1e-11, 1e-7}) {
       const std::string what = "near-coplanar " + std::to_string(d) + "-D noise " + sci(noise);
-      Eigen::MatrixXd p(d, 0);
-      const Eigen::MatrixXd corners = cube_surface_points(d, 0, rng);
-      const Eigen::MatrixXd cloud = near_coplanar_points(d, 80, rng, noise);
-      p.resize(d, corners.cols() + cloud.cols());
-      p << corners, cloud;
+      const Eigen::MatrixXd p = cube_with_noisy_faces(d, 80, rng, noise);
       // Structure may differ where the two tolerances disagree; epsilon and containment must not.
       HullCompareOptions o;
       o.exact_structure = noise > 1e-9;
@@ -79,6 +75,15 @@ TEST(QuickhullVsQhullDegenerate, NoisyCubeSurfacesWithoutCorners) {
   }
 }
 
+// Noisy-cube comparisons: structure within tolerance, volume and ε to 1e-6.
+HullCompareOptions noisy_cube_options() {
+  HullCompareOptions o;
+  o.exact_structure = false;
+  o.volume_tolerance = 1e-6;
+  o.epsilon_tolerance = 1e-6;
+  return o;
+}
+
 // Found by a sweep in session 15 (its stream replayed here): 4-D cube corners plus 80 points
 // on the faces with noise 1e-12 (~30 tol). A group grown from a seed kept the corners 8-11 of
 // the x4 = 1 face as its only extreme vertices after step 5 dropped its apex, a noisy point
@@ -94,34 +99,18 @@ TEST(QuickhullVsQhullDegenerate, NoisyCubeFaceFragmentJoinsItsFacet) {
   (void)random_rotation(d, rng);
   (void)with_duplicates(sphere_points(d, 40, rng), 40, rng);
   Eigen::MatrixXd p;
-  for (const double noise : {1e-15, 1e-12}) {
-    const Eigen::MatrixXd corners = cube_surface_points(d, 0, rng);
-    const Eigen::MatrixXd cloud = near_coplanar_points(d, 80, rng, noise);
-    p.resize(d, corners.cols() + cloud.cols());
-    p << corners, cloud;
-  }
-  HullCompareOptions o;
-  o.exact_structure = false;
-  o.volume_tolerance = 1e-6;
-  o.epsilon_tolerance = 1e-6;
-  expect_matches_qhull<double, kDyn>(p, "4-D cube corners + noisy faces (1e-12)", o,
-                                     /*check_ridges=*/false);
+  for (const double noise : {1e-15, 1e-12}) p = cube_with_noisy_faces(d, 80, rng, noise);
+  expect_matches_qhull<double, kDyn>(p, "4-D cube corners + noisy faces (1e-12)",
+                                     noisy_cube_options(), /*check_ridges=*/false);
 }
 
 // 4-D cube corners followed by 80 face points with uniform noise of amplitude `noise`, from
 // std::mt19937(seed), against Qhull and the checker without the ridge rule (thin features).
 void expect_noisy_cube_matches_qhull(unsigned seed, double noise) {
   std::mt19937 rng(seed);
-  const Eigen::MatrixXd corners = cube_surface_points(4, 0, rng);
-  const Eigen::MatrixXd cloud = near_coplanar_points(4, 80, rng, noise);
-  Eigen::MatrixXd p(4, corners.cols() + cloud.cols());
-  p << corners, cloud;
-  HullCompareOptions o;
-  o.exact_structure = false;
-  o.volume_tolerance = 1e-6;
-  o.epsilon_tolerance = 1e-6;
   expect_matches_qhull<double, kDyn>(
-      p, "4-D noisy cube seed " + std::to_string(seed) + " noise " + sci(noise), o,
+      cube_with_noisy_faces(4, 80, rng, noise),
+      "4-D noisy cube seed " + std::to_string(seed) + " noise " + sci(noise), noisy_cube_options(),
       /*check_ridges=*/false);
 }
 
@@ -180,16 +169,10 @@ TEST(QuickhullVsQhullDegenerate, UnmergedNoisySimplicesContainEveryPoint) {
 TEST(QuickhullVsQhullDegenerate, ThinTrianglesOfExactBuildsKeepTheirVertices) {
   for (const unsigned seed : {203u, 245u}) {
     std::mt19937 rng(seed);
-    const Eigen::MatrixXd corners = cube_surface_points(3, 0, rng);
-    const Eigen::MatrixXd cloud = near_coplanar_points(3, 80, rng, 1e-10);
-    Eigen::MatrixXd p(3, corners.cols() + cloud.cols());
-    p << corners, cloud;
+    Eigen::MatrixXd p = cube_with_noisy_faces(3, 80, rng, 1e-10);
     p = random_rotation(3, rng) * p;
-    HullCompareOptions o;
-    o.exact_structure = false;
-    o.volume_tolerance = 1e-6;
-    o.epsilon_tolerance = 1e-6;
-    expect_matches_qhull<double, 3>(p, "rotated 3-D noisy cube seed " + std::to_string(seed), o);
+    expect_matches_qhull<double, 3>(p, "rotated 3-D noisy cube seed " + std::to_string(seed),
+                                    noisy_cube_options());
   }
 }
 

@@ -110,14 +110,6 @@ void run(const Eigen::MatrixXd& in, const std::string& tag, Counts* counts) {
   if (!gt::check_hull_object(pd, hull, c)) ++counts->ridge_only;
 }
 
-Eigen::MatrixXd cube_with_faces(int d, int n, bool corners, double noise, std::mt19937& rng) {
-  const Eigen::MatrixXd c = gt::cube_surface_points(d, 0, rng, corners);
-  const Eigen::MatrixXd q = gt::near_coplanar_points(d, n, rng, noise);
-  Eigen::MatrixXd p(d, c.cols() + q.cols());
-  p << c, q;
-  return p;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -136,7 +128,7 @@ int main(int argc, char** argv) {
       const int d = argc > 4 ? std::atoi(argv[4]) : 4;
       const double noise = argc > 5 ? std::atof(argv[5]) : 1e-13;
       const int n = argc > 6 ? std::atoi(argv[6]) : 80;
-      run<double, Eigen::Dynamic>(cube_with_faces(d, n, true, noise, rng),
+      run<double, Eigen::Dynamic>(gt::cube_with_noisy_faces(d, n, rng, noise),
                                   "cube seed " + std::to_string(s), &counts);
     } else if (family == "nd" || family == "ndf" || family == "ndrot") {
       const bool is_float = family == "ndf";
@@ -145,7 +137,7 @@ int main(int argc, char** argv) {
           if (is_float) noise *= 1e8;  // the same scale relative to the float tolerance
           for (int corners = 0; corners < 2; ++corners) {
             const int n = d <= 4 ? 80 : d == 5 ? 120 : 160;
-            Eigen::MatrixXd p = cube_with_faces(d, n, corners != 0, noise, rng);
+            Eigen::MatrixXd p = gt::cube_with_noisy_faces(d, n, rng, noise, corners != 0);
             if (family == "ndrot") p = gt::random_rotation(d, rng) * p;
             char tag[160];
             std::snprintf(tag, sizeof tag, "%s s%d d%d noise %.0e corners %d", family.c_str(), s, d,

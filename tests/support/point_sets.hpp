@@ -147,6 +147,20 @@ Eigen::MatrixXd near_coplanar_points(int dim, int n, Rng& rng, double noise) {
   return p;
 }
 
+/// The 2^dim corners of [−1, 1]^dim (unless `with_corners` is false), followed by
+/// near_coplanar_points(dim, n, rng, noise): a cube whose faces carry points within `noise`
+/// of them (the noisy-cube families of docs/known_hull_bugs.md). Draws from `rng` exactly as
+/// those two calls in that order.
+template <typename Rng>
+Eigen::MatrixXd cube_with_noisy_faces(int dim, int n, Rng& rng, double noise,
+                                      bool with_corners = true) {
+  const Eigen::MatrixXd corners = cube_surface_points(dim, 0, rng, with_corners);
+  const Eigen::MatrixXd cloud = near_coplanar_points(dim, n, rng, noise);
+  Eigen::MatrixXd p(dim, corners.cols() + cloud.cols());
+  p << corners, cloud;
+  return p;
+}
+
 /// A random orthogonal dim × dim matrix (QR of a Gaussian matrix, sign-fixed).
 template <typename Rng>
 Eigen::MatrixXd random_rotation(int dim, Rng& rng) {

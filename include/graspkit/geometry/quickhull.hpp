@@ -593,13 +593,7 @@ class QuickhullWorkspace {
             const int* sv = engine_.fverts(simp_[seed]);
             LD slo = 0, shi = 0;
             long_double_spread(sv, d, d, nrm, &slo, &shi);
-            if (shi - slo > static_cast<LD>(tol) / 64) {
-              LD acc[detail::kHullMaxDim];
-              accurate_normal(sv, d, acc);
-              LD agree = 0;
-              for (int i = 0; i < d; ++i) agree += acc[i] * nrm[i];
-              for (int i = 0; i < d; ++i) nrm[i] = agree < 0 ? -acc[i] : acc[i];
-            }
+            if (shi - slo > static_cast<LD>(tol) / 64) accurate_normal_along(sv, d, ne, nrm);
           }
         } else {
           int sub[detail::kHullMaxDim] = {};
@@ -1616,11 +1610,7 @@ class QuickhullWorkspace {
     soffset_[static_cast<std::size_t>(a)] = off;
     if (!(dev > tol / 64)) return;
     long double acc[detail::kHullMaxDim];
-    accurate_normal(v, d, acc);
-    long double agree = 0;
-    for (int i = 0; i < d; ++i) agree += acc[i] * static_cast<long double>(ne[i]);
-    if (agree < 0)
-      for (int i = 0; i < d; ++i) acc[i] = -acc[i];
+    accurate_normal_along(v, d, ne, acc);
     long double lo = 0, hi = 0;
     long_double_spread(v, d, d, acc, &lo, &hi);
     if (!plane_holds_points(acc, hi, d, tol)) return;
@@ -1785,6 +1775,15 @@ class QuickhullWorkspace {
     detail::householder_null_vector(a, d, n);
     detail::accurate_null_vector(engine_.points_data(), d, sub, n);
     for (int i = 0; i < d; ++i) nrm[i] = n[i];
+  }
+
+  /// accurate_normal(), oriented to agree with the normal `ref` (an engine plane's).
+  void accurate_normal_along(const int* sub, int d, const Real* ref, long double* nrm) const {
+    accurate_normal(sub, d, nrm);
+    long double agree = 0;
+    for (int i = 0; i < d; ++i) agree += nrm[i] * static_cast<long double>(ref[i]);
+    if (agree < 0)
+      for (int i = 0; i < d; ++i) nrm[i] = -nrm[i];
   }
 
   /// Range [lo, hi] of nrmᵀx (long double) over the m points `idx`.

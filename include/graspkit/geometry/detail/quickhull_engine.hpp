@@ -724,30 +724,22 @@ class QuickhullEngine {
     return true;
   }
 
-  /// Distance of point q above the hyperplane through facet f's vertices (accurate_null_vector,
-  /// long-double offset: the mean over the vertices), oriented like f's engine plane.
+  /// Distance of point q above the hyperplane through facet f's vertices: f's engine normal
+  /// projected onto their orthogonal complement in double-double (accurate_null_vector(),
+  /// which keeps its orientation), offset the long-double mean over the vertices.
   long double accurate_distance(int f, int q) const {
     const int d = dim();
     const int* v = fverts(f);
-    const Real* x0 = point(v[0]);
-    Real a[kHullMaxDim * kHullMaxDim];
     Real n[kHullMaxDim];
-    for (int k = 1; k < d; ++k) {
-      const Real* xk = point(v[k]);
-      for (int i = 0; i < d; ++i) a[(k - 1) * d + i] = xk[i] - x0[i];
-    }
-    householder_null_vector(a, d, n);
+    std::copy(fnormal(f), fnormal(f) + d, n);
     accurate_null_vector(pts_.data(), d, v, n);
-    long double agree = 0;
-    for (int i = 0; i < d; ++i) agree += static_cast<long double>(n[i]) * fnormal(f)[i];
-    const long double sign = agree < 0 ? -1 : 1;
     long double b = 0;
     for (int k = 0; k < d; ++k)
       for (int i = 0; i < d; ++i) b += static_cast<long double>(n[i]) * point(v[k])[i];
     b /= d;
     long double e = -b;
     for (int i = 0; i < d; ++i) e += static_cast<long double>(n[i]) * point(q)[i];
-    return sign * e;
+    return e;
   }
 
   /// Stamps every vertex of an alive facet in vstamp_ with a fresh stamp (returned) and counts
