@@ -104,13 +104,15 @@ TEST(QuickhullVsQhullDegenerate, NoisyCubeFaceFragmentJoinsItsFacet) {
                                      noisy_cube_options(), /*check_ridges=*/false);
 }
 
-// 4-D cube corners followed by 80 face points with uniform noise of amplitude `noise`, from
-// std::mt19937(seed), against Qhull and the checker without the ridge rule (thin features).
-void expect_noisy_cube_matches_qhull(unsigned seed, double noise) {
+// Cube corners in `dim` dimensions followed by n face points with uniform noise of amplitude
+// `noise`, from std::mt19937(seed), against Qhull and the checker without the ridge rule
+// (thin features).
+void expect_noisy_cube_matches_qhull(unsigned seed, double noise, int dim = 4, int n = 80) {
   std::mt19937 rng(seed);
   expect_matches_qhull<double, kDyn>(
-      cube_with_noisy_faces(4, 80, rng, noise),
-      "4-D noisy cube seed " + std::to_string(seed) + " noise " + sci(noise), noisy_cube_options(),
+      cube_with_noisy_faces(dim, n, rng, noise),
+      std::to_string(dim) + "-D noisy cube seed " + std::to_string(seed) + " noise " + sci(noise),
+      noisy_cube_options(),
       /*check_ridges=*/false);
 }
 
@@ -174,6 +176,56 @@ TEST(QuickhullVsQhullDegenerate, ThinTrianglesOfExactBuildsKeepTheirVertices) {
     expect_matches_qhull<double, 3>(p, "rotated 3-D noisy cube seed " + std::to_string(seed),
                                     noisy_cube_options());
   }
+}
+
+// Bug B19 (found by a sweep in session 17): 4-D cube corners plus face points with noise
+// 3e-14 (0.85 tol). On seed 162 corner 5 lay 0.5 outside the hull, whose volume came out
+// 15.76 for 16: an insertion dropped it as inside because it lay in the hyperplane of a new
+// facet (the corners are exactly coplanar), while it was beyond a kept facet far from the
+// horizon. Points dropped within tol of a new facet's plane are now tested against every
+// facet once the queue is empty.
+TEST(QuickhullVsQhullDegenerate, PointsInANewFacetsHyperplaneAreNotLost) {
+  expect_noisy_cube_matches_qhull(162, 3e-14);
+  std::mt19937 rng(162);
+  const Eigen::MatrixXd p = cube_with_noisy_faces(4, 80, rng, 3e-14);
+  QuickhullOptions<double> opt;
+  opt.merge_coplanar = false;
+  const auto h = quickhull<double, kDyn>(p, opt);
+  ASSERT_EQ(h.status(), HullStatus::kOk);
+  EXPECT_NEAR(h.volume(), 16.0, 1e-9);
+  const Eigen::MatrixXd excess = (h.normals().transpose() * p).colwise() - h.offsets();
+  EXPECT_LE(excess.maxCoeff(), h.tolerance()) << "tol " << h.tolerance();
+}
+
+// Bug B16 (found by a sweep in session 16): the same family with noise 1e-13 (~3 tol) and
+// 3e-14 (0.85 tol). A group of simplices along a 2-face of the cube kept only the four
+// corners of that square as extreme vertices: a facet spanning a 2-flat. No neighbour's plane
+// held its vertices within tol (1.1-1.4 tol off). Step 6 now gives such a fragment one plane
+// with a neighbour where the two groups' planes or their least-squares plane (moved out to
+// the farthest point) hold the union within 0.99 tol. Seeds 49, 108, 196 (1e-13) and 0, 1,
+// 6, 35 (3e-14) failed before.
+TEST(QuickhullVsQhullDegenerate, FlatFragmentsJoinANeighbour) {
+  for (const unsigned seed : {49u, 108u, 196u}) expect_noisy_cube_matches_qhull(seed, 1e-13);
+  for (const unsigned seed : {0u, 1u, 6u, 35u}) expect_noisy_cube_matches_qhull(seed, 3e-14);
+}
+
+// Bug B17 (found by a sweep in session 16): adjacent facets of an exact build of which one
+// has no vertex more than tol/2 below the other's plane (4-D seeds 12, 94, 191, 208 with
+// noise 1e-13; 5-D seeds 2, 4, 54 with 120 face points). Their union is not within 0.99 tol of
+// any of their planes: one has a dropped vertex (on d or more facets, whose normals span R^d
+// only within span_tol) 2.8 tol below the other's plane. Step 6c now keeps it.
+TEST(QuickhullVsQhullDegenerate, CoplanarNeighboursKeepADistinguishingVertex) {
+  for (const unsigned seed : {12u, 94u, 191u, 208u}) expect_noisy_cube_matches_qhull(seed, 1e-13);
+  for (const unsigned seed : {2u, 4u, 54u}) expect_noisy_cube_matches_qhull(seed, 1e-13, 5, 120);
+}
+
+// Session 17: 5-D cubes with face noise 3e-14 (0.74 tol), where 12 of the first 20 seeds
+// failed: flat fragments, coplanar neighbours, and (once fragments joined) adjacent facets
+// on one hyperplane. Step 6 joins adjacent groups of an exact build of which one has its
+// extreme vertices within tol of the other's plane, where one of their planes holds both.
+TEST(QuickhullVsQhullDegenerate, NoisyFiveDimensionalCubeFacesAreFacets) {
+  for (const unsigned seed : {0u, 1u, 2u, 5u, 7u})
+    expect_noisy_cube_matches_qhull(seed, 3e-14, 5, 120);
 }
 
 TEST(QuickhullVsQhullDegenerate, RankDeficient) {

@@ -456,6 +456,10 @@ class QuickhullWorkspace {
     return a;
   }
 
+  /// Step 6's repair passes (steps 2-6 redone after a join) at most; a join can make its
+  /// neighbours joinable, and noisy 5-D exact builds took up to 7 (session 17).
+  static constexpr int kMaxRepairPasses = 8;
+
   /// Turns the engine's simplices into true facets.
   void extract(const QuickhullOptions<Scalar>& options, Real tol) {
     using LD = long double;
@@ -684,7 +688,7 @@ class QuickhullWorkspace {
       //    of a true facet that the coplanar-neighbour merge could not reach (a fold of the
       //    triangulation, or a piece cut off by slivers). It joins a group incident to its
       //    vertices whose plane contains all of them; then steps 2-5 are redone.
-      if (!options.merge_coplanar || exact_facets || pass >= 4) break;
+      if (!options.merge_coplanar || exact_facets || pass >= kMaxRepairPasses) break;
       bool merged = false;
       // Adjacent groups whose seeds carry the same plane bit for bit (a plane inherited
       // across a horizon, step 3) lie on one hyperplane: one facet, even where the growth
@@ -706,6 +710,12 @@ class QuickhullWorkspace {
       // (rare; bug B13).
       if (seeded && (!noisy || (d >= 4 && !exact)) && merge_overlapping(num_groups, d, tol, !noisy))
         merged = true;
+      // An exact build's groups grow one-sided under tilted seed planes, and noise at the
+      // tolerance scale stops them short: adjacent groups whose extreme vertices lie within
+      // tol of one plane, one facet where a plane of theirs holds both (bugs B17, B20).
+      if (seeded && exact && d >= 4)
+        for (int g = 0; g < num_groups; ++g)
+          if (!cannot_join(g) && join_neighbour(g, d, tol, false)) merged = true;
       for (int g = 0; g < num_groups; ++g) {
         int extreme = 0;
         for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) extreme += redundant_[gv_[t]] ? 0 : 1;
@@ -724,6 +734,13 @@ class QuickhullWorkspace {
         // not see; a target whose plane changed is not the plane it tests)
         if (joined_[static_cast<std::size_t>(g)]) continue;
         const int target = same_plane_group(g, d, tol);
+        // no group's plane holds the fragment: one plane for it and a neighbour (bug B16),
+        // unless step 6b will restore vertices that make it a facet
+        if (target < 0 && seeded && d >= 4 && !restorable_span(g, d, tol) &&
+            join_neighbour(g, d, tol, true)) {
+          merged = true;
+          continue;
+        }
         if (target < 0 || joined_[static_cast<std::size_t>(target)] == 2) continue;
         const int ra = find(gsimp_[group_begin_[g]]), rb = find(gsimp_[group_begin_[target]]);
         if (ra != rb) {
@@ -760,7 +777,12 @@ class QuickhullWorkspace {
       for (const int* t = gb; t != ge; ++t)
         if (restorable(*t)) redundant_[*t] = 0;
     }
-    // the extreme vertices (step 5, with 6b's restored ones)
+    // 6c. (exact builds) Adjacent facets of which one has no extreme vertex more than tol/2
+    //     below the other's plane are not two facets (bug B17); where step 6 could not join
+    //     them, the first keeps the dropped vertex (on d or more facets, within tol of each)
+    //     deepest below the other's plane, if that is deeper than 0.625 tol.
+    if (seeded && exact && d >= 4 && span_dropped) restore_distinguishing_vertices(d, tol);
+    // the extreme vertices (step 5, with 6b's and 6c's restored ones)
     hull_.vertices_.clear();
     for (int v = 0; v < n; ++v)
       if (vbegin_[v + 1] > vbegin_[v] && !redundant_[v]) hull_.vertices_.push_back(v);
@@ -991,53 +1013,25 @@ class QuickhullWorkspace {
     using LD = long double;
     bool merged = false;
     failed_.clear();
-    const std::size_t ng = static_cast<std::size_t>(num_groups);
-    gmark_.assign(ng, -1);
     for (int g = 0; g < num_groups; ++g) {
       // (pairs are found from the side of the group with more than d vertices: two adjacent
       // simplices share d - 1)
       if (gvbegin_[g + 1] - gvbegin_[g] <= d || cannot_join(g)) continue;
       over_.clear();
-      for (int t = group_begin_[g]; t < group_begin_[g + 1]; ++t) {
-        const int* nb = engine_.fnbrs(simp_[gsimp_[t]]);
-        for (int k = 0; k < d; ++k) {
-          const int h = group_[loc_[nb[k]]];
-          if (h == g || gmark_[h] == g) continue;
-          gmark_[h] = g;
-          if (cannot_join(h)) continue;
-          // their common extreme vertices (sorted lists; d - 1 of them on a proper ridge)
-          // and the extreme vertices of each that the other lacks
-          span_idx_.clear();
-          only_g_.clear();
-          only_h_.clear();
-          const int* i = gv_.data() + gvbegin_[g];
-          const int* ie = gv_.data() + gvbegin_[g + 1];
-          const int* j = gv_.data() + gvbegin_[h];
-          const int* je = gv_.data() + gvbegin_[h + 1];
-          while (i != ie || j != je) {
-            if (j == je || (i != ie && *i < *j)) {
-              if (!redundant_[*i]) only_g_.push_back(*i);
-              ++i;
-            } else if (i == ie || *j < *i) {
-              if (!redundant_[*j]) only_h_.push_back(*j);
-              ++j;
-            } else {
-              if (!redundant_[*i]) span_idx_.push_back(*i);
-              ++i;
-              ++j;
-            }
-          }
-          const int m = static_cast<int>(span_idx_.size());
-          if (overlaps && m >= d && points_span(span_idx_.data(), m, d - 1, tol)) {
-            over_.push_back(h);
-          } else if (coplanar_within(only_h_, g, d, tol / 2) ||
-                     coplanar_within(only_g_, h, d, tol / 2)) {
-            // one has no vertex more than tol/2 below the other's plane: their ridge is
-            // flat or reflex within tol, so they are not two facets either (bug B13)
-            over_.push_back(h);
-          }
+      for_each_joinable_neighbour(g, d, [&](int h) {
+        // their common extreme vertices (d - 1 of them on a proper ridge) and the extreme
+        // vertices of each that the other lacks
+        compare_vertex_lists(g, h, &span_idx_, nullptr);
+        const int m = static_cast<int>(span_idx_.size());
+        if (overlaps && m >= d && points_span(span_idx_.data(), m, d - 1, tol)) {
+          over_.push_back(h);
+        } else if (coplanar_within(only_h_, g, d, tol / 2) ||
+                   coplanar_within(only_g_, h, d, tol / 2)) {
+          // one has no vertex more than tol/2 below the other's plane: their ridge is
+          // flat or reflex within tol, so they are not two facets either (bug B13)
+          over_.push_back(h);
         }
-      }
+      });
       if (over_.empty()) continue;
       // Greedily, each overlapping neighbour joins if the union still fits one plane.
       cand_.clear();
@@ -1081,6 +1075,209 @@ class QuickhullWorkspace {
     tried_.insert(tried_.end(), failed_.begin(), failed_.end());
     std::sort(tried_.begin(), tried_.end());
     return merged;
+  }
+
+  /// Step 6: merges the sorted vertex lists of groups g and h. only_g_ and only_h_ get the
+  /// extreme vertices of one group only; `common` (if given) the extreme vertices of both,
+  /// `all` (if given) every vertex of either.
+  void compare_vertex_lists(int g, int h, std::vector<int>* common, std::vector<int>* all) {
+    only_g_.clear();
+    only_h_.clear();
+    if (common) common->clear();
+    if (all) all->clear();
+    const int* i = gv_.data() + gvbegin_[g];
+    const int* ie = gv_.data() + gvbegin_[g + 1];
+    const int* j = gv_.data() + gvbegin_[h];
+    const int* je = gv_.data() + gvbegin_[h + 1];
+    while (i != ie || j != je) {
+      int v;
+      std::vector<int>* extreme_list = common;
+      if (j == je || (i != ie && *i < *j)) {
+        v = *i++;
+        extreme_list = &only_g_;
+      } else if (i == ie || *j < *i) {
+        v = *j++;
+        extreme_list = &only_h_;
+      } else {
+        v = *i++;
+        ++j;
+      }
+      if (all) all->push_back(v);
+      if (extreme_list && !redundant_[v]) extreme_list->push_back(v);
+    }
+  }
+
+  /// Signed distance of point v above the plane nrmᵀx = off (long double).
+  long double plane_distance(int v, const long double* nrm, long double off, int d) const {
+    long double e = -off;
+    const Real* x = engine_.point(v);
+    for (int i = 0; i < d; ++i) e += nrm[i] * static_cast<long double>(x[i]);
+    return e;
+  }
+
+  /// Step 6: whether group g's extreme vertices, with the dropped ones that lie on d or more
+  /// groups (those step 6b restores), span a (d-1)-flat by more than tol.
+  bool restorable_span(int g, int d, Real tol) {
+    span_idx_.clear();
+    for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) {
+      const int v = gv_[t];
+      if (!redundant_[v] || vbegin_[v + 1] - vbegin_[v] >= d) span_idx_.push_back(v);
+    }
+    const int m = static_cast<int>(span_idx_.size());
+    return m >= d && points_span(span_idx_.data(), m, d - 1, tol);
+  }
+
+  /// Step 6 (bugs B16, B17, B20): joins group g with one adjacent group h when one plane
+  /// holds both, that is when every vertex of the two lies within a slab of 0.99 tol that
+  /// includes the plane (the rule of group_by_seed_planes). The candidate planes are h's and
+  /// g's and, for a `fragment` (a group whose vertices do not make a facet), the least-squares
+  /// plane of the union moved out to the farthest input point, so that it holds every point;
+  /// of the neighbours and planes that hold their union, the thinnest slab wins (a plane of
+  /// the groups on ties). Without `fragment` only neighbours are tried of which one has no
+  /// extreme vertex more than tol from the other's plane, apart from those they share (the
+  /// pair would be one hyperplane; see the checker's rule 7). True if g was joined (both are
+  /// marked in joined_). O(neighbours · vertices · d), plus O(n d) per least-squares plane.
+  bool join_neighbour(int g, int d, Real tol, bool fragment) {
+    using LD = long double;
+    const LD tl = static_cast<LD>(tol);
+    int best_h = -1, best_root = -1;
+    LD best = 0.99L * tl;
+    LD fit_nrm[detail::kHullMaxDim] = {};
+    LD fit_off = 0;
+    const int rg = find(gsimp_[group_begin_[g]]);
+    for_each_joinable_neighbour(g, d, [&](int h) {
+      // the union's vertices (span_idx_) and the extreme ones of one group only
+      compare_vertex_lists(g, h, nullptr, &span_idx_);
+      const LD* ng = gnormal_.data() + static_cast<std::size_t>(g) * d;
+      const LD* nh = gnormal_.data() + static_cast<std::size_t>(h) * d;
+      if (!fragment) {
+        const auto near = [&](const std::vector<int>& idx, const LD* nrm, LD off) {
+          for (const int v : idx)
+            if (std::abs(plane_distance(v, nrm, off, d)) > tl) return false;
+          return true;
+        };
+        if (!near(only_h_, ng, goffset_[g]) && !near(only_g_, nh, goffset_[h])) return;
+      }
+      // the slab of the union's vertices and the plane nrmᵀx = off, if thinner than best
+      const auto consider = [&](const LD* nrm, LD off, int root) {
+        LD lo = 0, hi = 0;
+        for (const int v : span_idx_) {
+          const LD e = plane_distance(v, nrm, off, d);
+          lo = std::min(lo, e);
+          hi = std::max(hi, e);
+          if (!(hi - lo <= best)) return;
+        }
+        if (root < 0 && !(hi - lo < best)) return;  // (ties: a plane of the groups)
+        best = hi - lo;
+        best_h = h;
+        best_root = root;
+        if (root < 0) {
+          std::copy(nrm, nrm + d, fit_nrm);
+          fit_off = off;
+        }
+      };
+      consider(nh, goffset_[h], find(gsimp_[group_begin_[h]]));
+      consider(ng, goffset_[g], rg);
+      if (fragment) {
+        LD nrm[detail::kHullMaxDim];
+        least_squares_normal(span_idx_.data(), static_cast<int>(span_idx_.size()), d, nrm);
+        LD cs = 0;
+        for (int c = 0; c < d; ++c) cs += nrm[c] * nh[c];
+        if (cs < 0)
+          for (int c = 0; c < d; ++c) nrm[c] = -nrm[c];
+        LD top = -std::numeric_limits<LD>::infinity();
+        for (int q = 0; q < engine_.num_points(); ++q)
+          top = std::max(top, plane_distance(q, nrm, 0, d));
+        consider(nrm, top, -1);
+      }
+    });
+    if (best_h < 0) return false;
+    const int rh = find(gsimp_[group_begin_[best_h]]);
+    if (best_root < 0) {  // the fitted plane, kept by h's root
+      best_root = rh;
+      fitn_.resize(simp_.size() * static_cast<std::size_t>(d));
+      fito_.resize(simp_.size());
+      fit_[static_cast<std::size_t>(rh)] = 1;
+      std::copy(fit_nrm, fit_nrm + d, fitn_.begin() + static_cast<std::ptrdiff_t>(rh) * d);
+      fito_[static_cast<std::size_t>(rh)] = fit_off;
+    }
+    if (rg != best_root) parent_[rg] = best_root;
+    if (rh != best_root) parent_[rh] = best_root;
+    joined_[static_cast<std::size_t>(g)] = 2;
+    joined_[static_cast<std::size_t>(best_h)] = 2;
+    return true;
+  }
+
+  /// Step 6c: for adjacent groups f, g of which g has no extreme vertex more than tol/2 below
+  /// f's plane, g keeps its dropped vertex (step 5: on d or more groups, and within 0.99 tol
+  /// of each of their planes) that lies deepest below f's plane, if deeper than 0.625 tol.
+  /// O(S d m).
+  void restore_distinguishing_vertices(int d, Real tol) {
+    using LD = long double;
+    const LD tl = static_cast<LD>(tol);
+    const auto below = [&](int v, int g) {
+      return -plane_distance(v, gnormal_.data() + static_cast<std::size_t>(g) * d,
+                             goffset_[static_cast<std::size_t>(g)], d);
+    };
+    const int s = static_cast<int>(simp_.size());
+    for (int a = 0; a < s; ++a) {
+      const int* nb = engine_.fnbrs(simp_[a]);
+      for (int k = 0; k < d; ++k) {
+        const int ga = group_[a], gb = group_[loc_[nb[k]]];
+        if (gb == ga) continue;
+        for (int side = 0; side < 2; ++side) {
+          const int f = side ? gb : ga, g = side ? ga : gb;
+          LD deepest = 0;
+          for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t)
+            if (!redundant_[gv_[t]]) deepest = std::max(deepest, below(gv_[t], f));
+          if (deepest > tl / 2) continue;
+          int pick = -1;
+          LD depth = 0.625L * tl;
+          for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) {
+            const int v = gv_[t];
+            if (!redundant_[v] || vbegin_[v + 1] - vbegin_[v] < d) continue;
+            const LD e = below(v, f);
+            if (!(e > depth)) continue;
+            bool on = true;
+            for (int w = vbegin_[v]; w < vbegin_[v + 1] && on; ++w)
+              on = std::abs(below(v, incid_[static_cast<std::size_t>(w)])) <= 0.99L * tl;
+            if (on) {
+              pick = v;
+              depth = e;
+            }
+          }
+          if (pick >= 0) redundant_[static_cast<std::size_t>(pick)] = 0;
+        }
+      }
+    }
+  }
+
+  /// A fresh stamp for nmark_ (per group: the stamp of its last visit).
+  unsigned next_group_stamp() {
+    const std::size_t num_groups = group_begin_.size() - 1;
+    if (nmark_.size() < num_groups) nmark_.assign(num_groups, 0);
+    if (++stamp_ == 0) {
+      std::fill(nmark_.begin(), nmark_.end(), 0);
+      stamp_ = 1;
+    }
+    return stamp_;
+  }
+
+  /// Step 6: calls fn(h) once for every group h adjacent to group g through a simplex ridge
+  /// that can join in this pass (not cannot_join(h)).
+  template <typename Fn>
+  void for_each_joinable_neighbour(int g, int d, Fn&& fn) {
+    const unsigned stamp = next_group_stamp();
+    nmark_[static_cast<std::size_t>(g)] = stamp;
+    for (int t = group_begin_[g]; t < group_begin_[g + 1]; ++t) {
+      const int* nb = engine_.fnbrs(simp_[gsimp_[t]]);
+      for (int k = 0; k < d; ++k) {
+        const int h = group_[loc_[nb[k]]];
+        if (nmark_[static_cast<std::size_t>(h)] == stamp) continue;
+        nmark_[static_cast<std::size_t>(h)] = stamp;
+        if (!cannot_join(h)) fn(h);
+      }
+    }
   }
 
   /// merge_overlapping(): group g was joined to another in this pass, or is a split simplex.
@@ -1144,12 +1341,7 @@ class QuickhullWorkspace {
     const LD half = static_cast<LD>(tol) / 2;
     const std::size_t before = cand_.size();
     // each group once per call: the union's members and the neighbours seen get the stamp
-    const std::size_t num_groups = group_begin_.size() - 1;
-    if (nmark_.size() < num_groups) nmark_.assign(num_groups, 0);
-    if (++stamp_ == 0) {
-      std::fill(nmark_.begin(), nmark_.end(), 0);
-      stamp_ = 1;
-    }
+    next_group_stamp();
     nmark_[g] = stamp_;
     for (std::size_t u = 0; u < before; ++u) nmark_[cand_[u]] = stamp_;
     for (std::size_t u = 0; u <= before; ++u) {

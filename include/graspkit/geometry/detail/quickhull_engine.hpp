@@ -122,27 +122,30 @@ class QuickhullEngine {
     for (int f = 0; f <= d; ++f)
       if (fhead_[f] >= 0) pending_.push_back(f);
     deferred_.clear();
+    recheck_.clear();
     dirty_ = false;
     for (int round = 0;; ++round) {
-      while (!pending_.empty()) {
-        const int f0 = pending_.back();
-        pending_.pop_back();
-        if (!falive_[f0] || fhead_[f0] < 0) continue;
-        const int p = ffar_[f0];
-        const bool inserted = try_insert(p, f0);
-        if (exhausted_) {
-          pending_.clear();
-          skipped_ = std::max(1, count_outside(tol_));
-          return skipped_;
+      do {
+        while (!pending_.empty()) {
+          const int f0 = pending_.back();
+          pending_.pop_back();
+          if (!falive_[f0] || fhead_[f0] < 0) continue;
+          const int p = ffar_[f0];
+          const bool inserted = try_insert(p, f0);
+          if (exhausted_) {
+            pending_.clear();
+            skipped_ = std::max(1, count_outside(tol_));
+            return skipped_;
+          }
+          if (!inserted) {
+            // Defer p: the hull around it changes as other points are added.
+            remove_outside(f0, p);
+            deferred_.push_back(p);
+            dirty_ = true;
+            if (fhead_[f0] >= 0) pending_.push_back(f0);
+          }
         }
-        if (!inserted) {
-          // Defer p: the hull around it changes as other points are added.
-          remove_outside(f0, p);
-          deferred_.push_back(p);
-          dirty_ = true;
-          if (fhead_[f0] >= 0) pending_.push_back(f0);
-        }
-      }
+      } while (recheck_dropped());
       // A cone that was not ambiguous is not tested for convexity (cone_convex()), yet over a
       // horizon reflex within tol it can be reflex by more than tol: a vertex more than tol
       // above a neighbouring facet (bug B15, a 4-D noisy cube). The repair pass re-inserts it.
@@ -910,16 +913,46 @@ class QuickhullEngine {
   /// Keeps q (within tol of facet f's plane) so that it is re-checked when f is deleted: a
   /// coplanar facet's replacement may pass below it (Qhull's coplanar sets).
   /// Files q (not a vertex) with the new facets: outside set of the first one it is more than
-  /// tol above, else dropped (inside).
+  /// tol above, else dropped (inside). A point dropped within tol of a new facet's plane is
+  /// kept for recheck_dropped().
   void classify_new(int q) {
     const Real* xq = point(q);
+    Real top = -std::numeric_limits<Real>::infinity();
     for (const int nf : newf_) {
       const Real dist = distance(nf, xq);
       if (dist > tol_) {
         push_outside(nf, q, dist);
         return;
       }
+      top = std::max(top, dist);
     }
+    if (top > -tol_) recheck_.push_back(q);
+  }
+
+  /// Bug B19 (docs/known_hull_bugs.md): Quickhull drops a point of a deleted facet's outside
+  /// set that no new facet sees, as inside. That holds for a point strictly below the new
+  /// cone, not for one in (within tol of) a new facet's hyperplane: on a 4-D cube whose
+  /// corners are exactly coplanar, a corner in the hyperplane of a new facet lay 0.5 beyond a
+  /// kept facet far from the horizon, and was lost. The points classify_new() dropped within
+  /// tol of a new facet's plane are tested against every alive facet when the queue is empty;
+  /// one more than tol outside is filed with the facet it is farthest above. True if any was.
+  /// O(k F d) for k such points.
+  bool recheck_dropped() {
+    if (recheck_.empty()) return false;
+    int facets = 0;
+    const int stamp = stamp_vertices(&facets);
+    bool any = false;
+    for (const int q : recheck_) {
+      if (vstamp_[q] == stamp) continue;  // (a vertex since: the repair pass tests those)
+      Real best = tol_;
+      const int f = farthest_facet(q, &best);
+      if (f < 0) continue;
+      push_outside(f, q, best);
+      pending_.push_back(f);
+      any = true;
+    }
+    recheck_.clear();
+    return any;
   }
 
   void push_outside(int f, int q, Real dist) {
@@ -1511,8 +1544,9 @@ class QuickhullEngine {
   std::vector<int> free_, pending_;
   // points
   std::vector<int> pnext_;
-  std::vector<int> vstamp_;  // per point: stamp_ of the last insertion that visited it
-  std::vector<int> lost_;    // (vertex, new facet) pairs re-queued by a last-resort insertion
+  std::vector<int> vstamp_;   // per point: stamp_ of the last insertion that visited it
+  std::vector<int> lost_;     // (vertex, new facet) pairs re-queued by a last-resort insertion
+  std::vector<int> recheck_;  // classify_new(): points dropped in a new facet's plane
   std::vector<int> deferred_, retry_;  // points whose insertion failed, retried later
   // build_exact3
   std::vector<Real> fbound_;  // per facet: error bound of its double plane distance
