@@ -1145,19 +1145,22 @@ class QuickhullWorkspace {
     LD fit_nrm[detail::kHullMaxDim] = {};
     LD fit_off = 0;
     const int rg = find(gsimp_[group_begin_[g]]);
+    const LD* ng = gnormal_.data() + static_cast<std::size_t>(g) * d;
+    // (g's vertices stamped: a neighbour's other extreme vertices are tested against g's
+    // plane, the first one off it ends the test; the other direction is tested from h)
+    const unsigned mine =
+        fragment ? 0 : stamp_points(gv_.data() + gvbegin_[g], gv_.data() + gvbegin_[g + 1]);
     for_each_joinable_neighbour(g, d, [&](int h) {
-      // the union's vertices (span_idx_) and the extreme ones of one group only
-      compare_vertex_lists(g, h, nullptr, &span_idx_);
-      const LD* ng = gnormal_.data() + static_cast<std::size_t>(g) * d;
       const LD* nh = gnormal_.data() + static_cast<std::size_t>(h) * d;
       if (!fragment) {
-        const auto near = [&](const std::vector<int>& idx, const LD* nrm, LD off) {
-          for (const int v : idx)
-            if (std::abs(plane_distance(v, nrm, off, d)) > tl) return false;
-          return true;
-        };
-        if (!near(only_h_, ng, goffset_[g]) && !near(only_g_, nh, goffset_[h])) return;
+        for (int t = gvbegin_[h]; t < gvbegin_[h + 1]; ++t) {
+          const int v = gv_[t];
+          if (redundant_[v] || pmark_[static_cast<std::size_t>(v)] == mine) continue;
+          if (std::abs(plane_distance(v, ng, goffset_[g], d)) > tl) return;
+        }
       }
+      // the union's vertices
+      compare_vertex_lists(g, h, nullptr, &span_idx_);
       // the slab of the union's vertices and the plane nrmᵀx = off, if thinner than best
       const auto consider = [&](const LD* nrm, LD off, int root) {
         LD lo = 0, hi = 0;
@@ -1181,6 +1184,9 @@ class QuickhullWorkspace {
       if (fragment) {
         LD nrm[detail::kHullMaxDim];
         least_squares_normal(span_idx_.data(), static_cast<int>(span_idx_.size()), d, nrm);
+        LD lo = 0, hi = 0;  // (the slab is at least the vertices' own spread)
+        long_double_spread(span_idx_.data(), static_cast<int>(span_idx_.size()), d, nrm, &lo, &hi);
+        if (!(hi - lo <= best)) return;
         LD cs = 0;
         for (int c = 0; c < d; ++c) cs += nrm[c] * nh[c];
         if (cs < 0)
@@ -1219,36 +1225,37 @@ class QuickhullWorkspace {
       return -plane_distance(v, gnormal_.data() + static_cast<std::size_t>(g) * d,
                              goffset_[static_cast<std::size_t>(g)], d);
     };
-    const int s = static_cast<int>(simp_.size());
-    for (int a = 0; a < s; ++a) {
-      const int* nb = engine_.fnbrs(simp_[a]);
-      for (int k = 0; k < d; ++k) {
-        const int ga = group_[a], gb = group_[loc_[nb[k]]];
-        if (gb == ga) continue;
-        for (int side = 0; side < 2; ++side) {
-          const int f = side ? gb : ga, g = side ? ga : gb;
-          LD deepest = 0;
-          for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t)
-            if (!redundant_[gv_[t]]) deepest = std::max(deepest, below(gv_[t], f));
-          if (deepest > tl / 2) continue;
-          int pick = -1;
-          LD depth = 0.625L * tl;
-          for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) {
-            const int v = gv_[t];
-            if (!redundant_[v] || vbegin_[v + 1] - vbegin_[v] < d) continue;
-            const LD e = below(v, f);
-            if (!(e > depth)) continue;
-            bool on = true;
-            for (int w = vbegin_[v]; w < vbegin_[v + 1] && on; ++w)
-              on = std::abs(below(v, incid_[static_cast<std::size_t>(w)])) <= 0.99L * tl;
-            if (on) {
-              pick = v;
-              depth = e;
-            }
+    const int num_groups = static_cast<int>(group_begin_.size()) - 1;
+    for (int g = 0; g < num_groups; ++g) {
+      const int* gb = gv_.data() + gvbegin_[g];
+      const int* ge = gv_.data() + gvbegin_[g + 1];
+      if (std::none_of(gb, ge,
+                       [&](int v) { return redundant_[v] && vbegin_[v + 1] - vbegin_[v] >= d; }))
+        continue;  // nothing to restore
+      // each neighbour f of g: whether g has an extreme vertex more than tol/2 below f's
+      // plane (f's side is tested when f's turn comes)
+      for_each_neighbour(g, d, [&](int f) {
+        bool deep = false;
+        for (int t = gvbegin_[g]; t < gvbegin_[g + 1] && !deep; ++t)
+          deep = !redundant_[gv_[t]] && below(gv_[t], f) > tl / 2;
+        if (deep) return;
+        int pick = -1;
+        LD depth = 0.625L * tl;
+        for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) {
+          const int v = gv_[t];
+          if (!redundant_[v] || vbegin_[v + 1] - vbegin_[v] < d) continue;
+          const LD e = below(v, f);
+          if (!(e > depth)) continue;
+          bool on = true;
+          for (int w = vbegin_[v]; w < vbegin_[v + 1] && on; ++w)
+            on = std::abs(below(v, incid_[static_cast<std::size_t>(w)])) <= 0.99L * tl;
+          if (on) {
+            pick = v;
+            depth = e;
           }
-          if (pick >= 0) redundant_[static_cast<std::size_t>(pick)] = 0;
         }
-      }
+        if (pick >= 0) redundant_[static_cast<std::size_t>(pick)] = 0;
+      });
     }
   }
 
@@ -1263,10 +1270,9 @@ class QuickhullWorkspace {
     return stamp_;
   }
 
-  /// Step 6: calls fn(h) once for every group h adjacent to group g through a simplex ridge
-  /// that can join in this pass (not cannot_join(h)).
+  /// Calls fn(h) once for every group h adjacent to group g through a simplex ridge.
   template <typename Fn>
-  void for_each_joinable_neighbour(int g, int d, Fn&& fn) {
+  void for_each_neighbour(int g, int d, Fn&& fn) {
     const unsigned stamp = next_group_stamp();
     nmark_[static_cast<std::size_t>(g)] = stamp;
     for (int t = group_begin_[g]; t < group_begin_[g + 1]; ++t) {
@@ -1275,9 +1281,29 @@ class QuickhullWorkspace {
         const int h = group_[loc_[nb[k]]];
         if (nmark_[static_cast<std::size_t>(h)] == stamp) continue;
         nmark_[static_cast<std::size_t>(h)] = stamp;
-        if (!cannot_join(h)) fn(h);
+        fn(h);
       }
     }
+  }
+
+  /// Step 6: for_each_neighbour() over the neighbours that can join in this pass.
+  template <typename Fn>
+  void for_each_joinable_neighbour(int g, int d, Fn&& fn) {
+    for_each_neighbour(g, d, [&](int h) {
+      if (!cannot_join(h)) fn(h);
+    });
+  }
+
+  /// Stamps the points [first, last) in pmark_ with a fresh stamp, which it returns.
+  unsigned stamp_points(const int* first, const int* last) {
+    const std::size_t n = static_cast<std::size_t>(engine_.num_points());
+    if (pmark_.size() < n) pmark_.assign(n, 0);
+    if (++pstamp_ == 0) {
+      std::fill(pmark_.begin(), pmark_.end(), 0);
+      pstamp_ = 1;
+    }
+    for (const int* v = first; v != last; ++v) pmark_[static_cast<std::size_t>(*v)] = pstamp_;
+    return pstamp_;
   }
 
   /// merge_overlapping(): group g was joined to another in this pass, or is a split simplex.
@@ -2108,6 +2134,8 @@ class QuickhullWorkspace {
                                                      // did not fit (all passes, this pass)
   std::vector<unsigned> nmark_;  // join_coplanar_neighbours: per group, the stamp of its visit
   unsigned stamp_ = 0;
+  std::vector<unsigned> pmark_;  // stamp_points(): per point, the stamp of its last marking
+  unsigned pstamp_ = 0;
   std::vector<int> over_;                 // merge_overlapping: a group's overlapping neighbours
   std::vector<int> only_g_, only_h_;      // merge_overlapping: extreme vertices of one group only
   std::vector<unsigned char> joined_;     // step 6: per group, 1 grew, 2 plane changed this pass
