@@ -197,6 +197,23 @@ TEST(QuickhullVsQhullDegenerate, PointsInANewFacetsHyperplaneAreNotLost) {
   EXPECT_LE(excess.maxCoeff(), h.tolerance()) << "tol " << h.tolerance();
 }
 
+// Bug B21 (found by a sweep in session 17): the same family with noise 5e-14 (1.4 tol),
+// seed 63. Point 70 was a vertex until an insertion removed it, just inside the new cone;
+// a later insertion deleted facets it was below (the -tol flood) and its cone passed 1.27
+// tol under it. Removed vertices within 2 tol of the cone are now rechecked with the dropped
+// points of B19.
+TEST(QuickhullVsQhullDegenerate, RemovedVerticesStayInside) {
+  expect_noisy_cube_matches_qhull(63, 5e-14);
+  std::mt19937 rng(63);
+  const Eigen::MatrixXd p = cube_with_noisy_faces(4, 80, rng, 5e-14);
+  QuickhullOptions<double> opt;
+  opt.merge_coplanar = false;
+  const auto h = quickhull<double, kDyn>(p, opt);
+  ASSERT_EQ(h.status(), HullStatus::kOk);
+  const Eigen::MatrixXd excess = (h.normals().transpose() * p).colwise() - h.offsets();
+  EXPECT_LE(excess.maxCoeff(), h.tolerance()) << "tol " << h.tolerance();
+}
+
 // Bug B16 (found by a sweep in session 16): the same family with noise 1e-13 (~3 tol) and
 // 3e-14 (0.85 tol). A group of simplices along a 2-face of the cube kept only the four
 // corners of that square as extreme vertices: a facet spanning a 2-flat. No neighbour's plane

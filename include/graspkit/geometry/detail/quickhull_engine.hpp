@@ -933,17 +933,20 @@ class QuickhullEngine {
   /// set that no new facet sees, as inside. That holds for a point strictly below the new
   /// cone, not for one in (within tol of) a new facet's hyperplane: on a 4-D cube whose
   /// corners are exactly coplanar, a corner in the hyperplane of a new facet lay 0.5 beyond a
-  /// kept facet far from the horizon, and was lost. The points classify_new() dropped within
-  /// tol of a new facet's plane are tested against every alive facet when the queue is empty;
-  /// one more than tol outside is filed with the facet it is farthest above. True if any was.
-  /// O(k F d) for k such points.
+  /// kept facet far from the horizon, and was lost. Bug B21: a vertex an insertion removed,
+  /// just inside the new cone, ended 1.27 tol outside after a later insertion deleted facets
+  /// it was below. The points classify_new() dropped within tol of a new facet's plane and the
+  /// vertices commit() removed within 2 tol of the cone are tested against every alive facet
+  /// when the queue is empty; one more than tol outside is filed with the facet it is farthest
+  /// above. True if any was. O(k F d) for k such points.
   bool recheck_dropped() {
     if (recheck_.empty()) return false;
     int facets = 0;
     const int stamp = stamp_vertices(&facets);
     bool any = false;
     for (const int q : recheck_) {
-      if (vstamp_[q] == stamp) continue;  // (a vertex since: the repair pass tests those)
+      if (vstamp_[q] == stamp) continue;  // (a vertex: the repair pass tests those)
+      vstamp_[q] = stamp;                 // (a point listed twice is tested once)
       Real best = tol_;
       const int f = farthest_facet(q, &best);
       if (f < 0) continue;
@@ -1421,14 +1424,17 @@ class QuickhullEngine {
     lost_.clear();
     bool any_coplanar = false;
     for (const int f : visible_) any_coplanar |= !(fvd_[f] > 0);
-    if (any_coplanar)
-      for (const int nf : newf_) {
-        const int* v = fverts(nf);
-        for (int k = 0; k < d; ++k) vstamp_[v[k]] = stamp_;
-      }
+    for (const int nf : newf_) {
+      const int* v = fverts(nf);
+      for (int k = 0; k < d; ++k) vstamp_[v[k]] = stamp_;
+    }
+    // The vertices the insertion removes. One of a deleted facet p is not strictly above
+    // that lies more than tol above a new facet fails a strict attempt (or is re-queued). The
+    // others lie inside the new cone, and one within 2 tol of it is kept for
+    // recheck_dropped(): a later insertion that deletes facets it is below can cut the
+    // surface in under it (bug B21).
     for (const int f : visible_) {
-      if (!any_coplanar || fvd_[f] > 0)
-        continue;  // p strictly above f: f's vertices are inside the new cone
+      const bool coplanar = any_coplanar && !(fvd_[f] > 0);
       const int* v = fverts(f);
       for (int k = 0; k < d; ++k) {
         const int q = v[k];
@@ -1436,14 +1442,19 @@ class QuickhullEngine {
         vstamp_[q] = stamp_;
         int best = -1;
         Real best_dist = tol_;
+        Real top = -std::numeric_limits<Real>::infinity();
         for (const int nf : newf_) {
           const Real dist = distance(nf, point(q));
+          top = std::max(top, dist);
           if (dist > best_dist) {
             best_dist = dist;
             best = nf;
           }
         }
-        if (best < 0) continue;
+        if (!coplanar || best < 0) {
+          if (top > -2 * tol_) recheck_.push_back(q);
+          continue;
+        }
         if (strict) {
           discard_new_facets();
           return false;
