@@ -151,16 +151,26 @@ TEST(QuickhullVsQhullDegenerate, ReflexConeIsRepaired) {
 // The same defect in the simplicial hull (merge_coplanar = false) of the 6-D noisy cube
 // surface of the benchmarks: a point 44 tol above a simplex, where the merged facets had
 // hidden it (their planes are refitted).
-TEST(QuickhullVsQhullDegenerate, UnmergedNoisySimplicesContainEveryPoint) {
-  std::mt19937 rng{3};
-  const Eigen::MatrixXd p = near_coplanar_points(6, 120, rng, 1e-13);
+// The simplicial hull of p (merge_coplanar = false): every point within `slack` · tol of
+// every simplex's plane, and the volume if `volume` > 0 (to 1e-9).
+void expect_simplices_contain_every_point(const Eigen::MatrixXd& p, const std::string& what,
+                                          double slack = 1.0, double volume = 0) {
   QuickhullOptions<double> opt;
   opt.merge_coplanar = false;
   const auto h = quickhull<double, kDyn>(p, opt);
-  ASSERT_EQ(h.status(), HullStatus::kOk);
-  EXPECT_EQ(h.num_facets(), h.num_simplices());
+  ASSERT_EQ(h.status(), HullStatus::kOk) << what;
+  EXPECT_EQ(h.num_facets(), h.num_simplices()) << what;
   const Eigen::MatrixXd excess = (h.normals().transpose() * p).colwise() - h.offsets();
-  EXPECT_LE(excess.maxCoeff(), 1.01 * h.tolerance()) << "tol " << h.tolerance();
+  EXPECT_LE(excess.maxCoeff(), slack * h.tolerance()) << what << ", tol " << h.tolerance();
+  if (volume > 0) {
+    EXPECT_NEAR(h.volume(), volume, 1e-9) << what;
+  }
+}
+
+TEST(QuickhullVsQhullDegenerate, UnmergedNoisySimplicesContainEveryPoint) {
+  std::mt19937 rng{3};
+  expect_simplices_contain_every_point(near_coplanar_points(6, 120, rng, 1e-13),
+                                       "6-D noisy cube surface", 1.01);
 }
 
 // Bug B18 (found by a sweep in session 16): a rotated 3-D cube with face noise 1e-10 (about
@@ -187,14 +197,8 @@ TEST(QuickhullVsQhullDegenerate, ThinTrianglesOfExactBuildsKeepTheirVertices) {
 TEST(QuickhullVsQhullDegenerate, PointsInANewFacetsHyperplaneAreNotLost) {
   expect_noisy_cube_matches_qhull(162, 3e-14);
   std::mt19937 rng(162);
-  const Eigen::MatrixXd p = cube_with_noisy_faces(4, 80, rng, 3e-14);
-  QuickhullOptions<double> opt;
-  opt.merge_coplanar = false;
-  const auto h = quickhull<double, kDyn>(p, opt);
-  ASSERT_EQ(h.status(), HullStatus::kOk);
-  EXPECT_NEAR(h.volume(), 16.0, 1e-9);
-  const Eigen::MatrixXd excess = (h.normals().transpose() * p).colwise() - h.offsets();
-  EXPECT_LE(excess.maxCoeff(), h.tolerance()) << "tol " << h.tolerance();
+  expect_simplices_contain_every_point(cube_with_noisy_faces(4, 80, rng, 3e-14), "seed 162", 1.0,
+                                       16.0);
 }
 
 // Bug B21 (found by a sweep in session 17): the same family with noise 5e-14 (1.4 tol),
@@ -203,15 +207,15 @@ TEST(QuickhullVsQhullDegenerate, PointsInANewFacetsHyperplaneAreNotLost) {
 // tol under it. Removed vertices within 2 tol of the cone are now rechecked with the dropped
 // points of B19.
 TEST(QuickhullVsQhullDegenerate, RemovedVerticesStayInside) {
-  expect_noisy_cube_matches_qhull(63, 5e-14);
-  std::mt19937 rng(63);
-  const Eigen::MatrixXd p = cube_with_noisy_faces(4, 80, rng, 5e-14);
-  QuickhullOptions<double> opt;
-  opt.merge_coplanar = false;
-  const auto h = quickhull<double, kDyn>(p, opt);
-  ASSERT_EQ(h.status(), HullStatus::kOk);
-  const Eigen::MatrixXd excess = (h.normals().transpose() * p).colwise() - h.offsets();
-  EXPECT_LE(excess.maxCoeff(), h.tolerance()) << "tol " << h.tolerance();
+  // (seed 202: the first version of the fix skipped the check of a coplanar deleted facet's
+  // vertex that a non-coplanar deleted facet had listed first, and built a hull of volume
+  // 16.54 with a point 1.37 tol outside)
+  for (const unsigned seed : {63u, 202u}) {
+    expect_noisy_cube_matches_qhull(seed, 5e-14);
+    std::mt19937 rng(seed);
+    expect_simplices_contain_every_point(cube_with_noisy_faces(4, 80, rng, 5e-14),
+                                         "seed " + std::to_string(seed), 1.0, 16.0);
+  }
 }
 
 // Bug B16 (found by a sweep in session 16): the same family with noise 1e-13 (~3 tol) and

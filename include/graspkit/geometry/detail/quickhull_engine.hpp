@@ -1428,39 +1428,42 @@ class QuickhullEngine {
       const int* v = fverts(nf);
       for (int k = 0; k < d; ++k) vstamp_[v[k]] = stamp_;
     }
-    // The vertices the insertion removes. One of a deleted facet p is not strictly above
-    // that lies more than tol above a new facet fails a strict attempt (or is re-queued). The
-    // others lie inside the new cone, and one within 2 tol of it is kept for
-    // recheck_dropped(): a later insertion that deletes facets it is below can cut the
-    // surface in under it (bug B21).
-    for (const int f : visible_) {
-      const bool coplanar = any_coplanar && !(fvd_[f] > 0);
-      const int* v = fverts(f);
-      for (int k = 0; k < d; ++k) {
-        const int q = v[k];
-        if (vstamp_[q] == stamp_) continue;
-        vstamp_[q] = stamp_;
-        int best = -1;
-        Real best_dist = tol_;
-        Real top = -std::numeric_limits<Real>::infinity();
-        for (const int nf : newf_) {
-          const Real dist = distance(nf, point(q));
-          top = std::max(top, dist);
-          if (dist > best_dist) {
-            best_dist = dist;
-            best = nf;
+    // The vertices the insertion removes: the coplanar deleted facets' first (those p is not
+    // strictly above), of which one more than tol above a new facet fails a strict attempt
+    // (or is re-queued), then the others. A removed vertex within 2 tol of the new cone is
+    // kept for recheck_dropped(): a later insertion that deletes facets it is below can cut
+    // the surface in under it (bug B21).
+    for (int round = 0; round < 2; ++round) {
+      for (const int f : visible_) {
+        const bool coplanar = any_coplanar && !(fvd_[f] > 0);
+        if (coplanar != (round == 0)) continue;
+        const int* v = fverts(f);
+        for (int k = 0; k < d; ++k) {
+          const int q = v[k];
+          if (vstamp_[q] == stamp_) continue;
+          vstamp_[q] = stamp_;
+          int best = -1;
+          Real best_dist = tol_;
+          Real top = -std::numeric_limits<Real>::infinity();
+          for (const int nf : newf_) {
+            const Real dist = distance(nf, point(q));
+            top = std::max(top, dist);
+            if (dist > best_dist) {
+              best_dist = dist;
+              best = nf;
+            }
           }
+          if (!coplanar || best < 0) {
+            if (top > -2 * tol_) recheck_.push_back(q);
+            continue;
+          }
+          if (strict) {
+            discard_new_facets();
+            return false;
+          }
+          lost_.push_back(q);
+          lost_.push_back(best);
         }
-        if (!coplanar || best < 0) {
-          if (top > -2 * tol_) recheck_.push_back(q);
-          continue;
-        }
-        if (strict) {
-          discard_new_facets();
-          return false;
-        }
-        lost_.push_back(q);
-        lost_.push_back(best);
       }
     }
     // Commit: re-link kept facets, retire deleted ones, redistribute their outside points.
