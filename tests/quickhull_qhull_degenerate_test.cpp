@@ -234,9 +234,11 @@ TEST(QuickhullVsQhullDegenerate, FlatFragmentsJoinANeighbour) {
 // has no vertex more than tol/2 below the other's plane (4-D seeds 12, 94, 191, 208 with
 // noise 1e-13; 5-D seeds 2, 4, 54 with 120 face points). Their union is not within 0.99 tol of
 // any of their planes: one has a dropped vertex (on d or more facets, whose normals span R^d
-// only within span_tol) 2.8 tol below the other's plane. Step 6c now keeps it.
+// only within span_tol) 2.8 tol below the other's plane. Step 6c now keeps it. On tolerance
+// builds too: seeds 184, 237, 244 with noise 2e-13 (session 17).
 TEST(QuickhullVsQhullDegenerate, CoplanarNeighboursKeepADistinguishingVertex) {
   for (const unsigned seed : {12u, 94u, 191u, 208u}) expect_noisy_cube_matches_qhull(seed, 1e-13);
+  for (const unsigned seed : {184u, 237u, 244u}) expect_noisy_cube_matches_qhull(seed, 2e-13);
   for (const unsigned seed : {2u, 4u, 54u}) expect_noisy_cube_matches_qhull(seed, 1e-13, 5, 120);
 }
 

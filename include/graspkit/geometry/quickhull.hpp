@@ -777,11 +777,11 @@ class QuickhullWorkspace {
       for (const int* t = gb; t != ge; ++t)
         if (restorable(*t)) redundant_[*t] = 0;
     }
-    // 6c. (exact builds) Adjacent facets of which one has no extreme vertex more than tol/2
-    //     below the other's plane are not two facets (bug B17); where step 6 could not join
-    //     them, the first keeps the dropped vertex (on d or more facets, within tol of each)
-    //     deepest below the other's plane, if that is deeper than 0.625 tol.
-    if (seeded && exact && d >= 4 && span_dropped) restore_distinguishing_vertices(d, tol);
+    // 6c. Adjacent facets of which one has no extreme vertex more than tol/2 below the
+    //     other's plane are not two facets (bug B17); where step 6 could not join them, the
+    //     first keeps the dropped vertex (on d or more facets, within tol of each) deepest
+    //     below the other's plane, if that is deeper than 0.625 tol.
+    if (seeded && d >= 4 && span_dropped) restore_distinguishing_vertices(d, tol);
     // the extreme vertices (step 5, with 6b's and 6c's restored ones)
     hull_.vertices_.clear();
     for (int v = 0; v < n; ++v)
