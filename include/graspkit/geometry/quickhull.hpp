@@ -712,7 +712,7 @@ class QuickhullWorkspace {
         merged = true;
       // An exact build's groups grow one-sided under tilted seed planes, and noise at the
       // tolerance scale stops them short: adjacent groups whose extreme vertices lie within
-      // tol of one plane, one facet where a plane of theirs holds both (bugs B17, B20).
+      // tol of one plane, one facet where a plane of theirs holds both (bug B16).
       if (seeded && exact && d >= 4)
         for (int g = 0; g < num_groups; ++g)
           if (!cannot_join(g) && join_neighbour(g, d, tol, false)) merged = true;
@@ -1127,7 +1127,7 @@ class QuickhullWorkspace {
     return m >= d && points_span(span_idx_.data(), m, d - 1, tol);
   }
 
-  /// Step 6 (bugs B16, B17, B20): joins group g with one adjacent group h when one plane
+  /// Step 6 (bugs B16, B17): joins group g with one adjacent group h when one plane
   /// holds both, that is when every vertex of the two lies within a slab of 0.99 tol that
   /// includes the plane (the rule of group_by_seed_planes). The candidate planes are h's and
   /// g's and, for a `fragment` (a group whose vertices do not make a facet), the least-squares
