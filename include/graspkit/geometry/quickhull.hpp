@@ -762,9 +762,7 @@ class QuickhullWorkspace {
     //     the tolerance scale: vertices whose incident normals span R^d only within span_tol
     //     were dropped in step 5) keeps those of its dropped vertices that lie on at least d
     //     facets. Only groups that lost a vertex are tested.
-    const auto restorable = [&](int v) {
-      return redundant_[v] && vbegin_[v + 1] - vbegin_[v] >= d;
-    };
+    const auto restorable = [&](int v) { return dropped_on_d_groups(v, d); };
     for (int g = 0; g < num_groups && span_dropped; ++g) {
       const int* gb = gv_.data() + gvbegin_[g];
       const int* ge = gv_.data() + gvbegin_[g + 1];
@@ -779,7 +777,7 @@ class QuickhullWorkspace {
     }
     // 6c. Adjacent facets of which one has no extreme vertex more than tol/2 below the
     //     other's plane are not two facets (bug B17); where step 6 could not join them, the
-    //     first keeps the dropped vertex (on d or more facets, within tol of each) deepest
+    //     first keeps the dropped vertex (on d or more facets, within 0.99 tol of each) deepest
     //     below the other's plane, if that is deeper than 0.625 tol.
     if (seeded && d >= 4 && span_dropped) restore_distinguishing_vertices(d, tol);
     // the extreme vertices (step 5, with 6b's and 6c's restored ones)
@@ -978,13 +976,9 @@ class QuickhullWorkspace {
   /// than `depth` below the plane nrmᵀx = off (long double).
   bool any_below(const int* idx, int m, const long double* nrm, long double off, int d,
                  long double depth, bool extreme_only) const {
-    using LD = long double;
     for (int t = 0; t < m; ++t) {
       if (extreme_only && redundant_[idx[t]]) continue;
-      const Real* x = engine_.point(idx[t]);
-      LD e = -off;
-      for (int i = 0; i < d; ++i) e += nrm[i] * static_cast<LD>(x[i]);
-      if (-e > depth) return true;
+      if (-plane_distance(idx[t], nrm, off, d) > depth) return true;
     }
     return false;
   }
@@ -1115,13 +1109,25 @@ class QuickhullWorkspace {
     return e;
   }
 
+  /// Signed distance of point v above group g's plane (gnormal_, goffset_).
+  long double group_plane_distance(int v, int g, int d) const {
+    return plane_distance(v, gnormal_.data() + static_cast<std::size_t>(g) * d,
+                          goffset_[static_cast<std::size_t>(g)], d);
+  }
+
+  /// Step 5/6b: vertex v was dropped though it lies on d or more groups (its incident normals
+  /// span R^d only within span_tol), so 6b or 6c may restore it.
+  bool dropped_on_d_groups(int v, int d) const {
+    return redundant_[v] && vbegin_[v + 1] - vbegin_[v] >= d;
+  }
+
   /// Step 6: whether group g's extreme vertices, with the dropped ones that lie on d or more
   /// groups (those step 6b restores), span a (d-1)-flat by more than tol.
   bool restorable_span(int g, int d, Real tol) {
     span_idx_.clear();
     for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) {
       const int v = gv_[t];
-      if (!redundant_[v] || vbegin_[v + 1] - vbegin_[v] >= d) span_idx_.push_back(v);
+      if (!redundant_[v] || dropped_on_d_groups(v, d)) span_idx_.push_back(v);
     }
     const int m = static_cast<int>(span_idx_.size());
     return m >= d && points_span(span_idx_.data(), m, d - 1, tol);
@@ -1156,7 +1162,7 @@ class QuickhullWorkspace {
         for (int t = gvbegin_[h]; t < gvbegin_[h + 1]; ++t) {
           const int v = gv_[t];
           if (redundant_[v] || pmark_[static_cast<std::size_t>(v)] == mine) continue;
-          if (std::abs(plane_distance(v, ng, goffset_[g], d)) > tl) return;
+          if (std::abs(group_plane_distance(v, g, d)) > tl) return;
         }
       }
       // the union's vertices
@@ -1221,16 +1227,12 @@ class QuickhullWorkspace {
   void restore_distinguishing_vertices(int d, Real tol) {
     using LD = long double;
     const LD tl = static_cast<LD>(tol);
-    const auto below = [&](int v, int g) {
-      return -plane_distance(v, gnormal_.data() + static_cast<std::size_t>(g) * d,
-                             goffset_[static_cast<std::size_t>(g)], d);
-    };
+    const auto below = [&](int v, int g) { return -group_plane_distance(v, g, d); };
     const int num_groups = static_cast<int>(group_begin_.size()) - 1;
     for (int g = 0; g < num_groups; ++g) {
       const int* gb = gv_.data() + gvbegin_[g];
       const int* ge = gv_.data() + gvbegin_[g + 1];
-      if (std::none_of(gb, ge,
-                       [&](int v) { return redundant_[v] && vbegin_[v + 1] - vbegin_[v] >= d; }))
+      if (std::none_of(gb, ge, [&](int v) { return dropped_on_d_groups(v, d); }))
         continue;  // nothing to restore
       // each neighbour f of g: whether g has an extreme vertex more than tol/2 below f's
       // plane (f's side is tested when f's turn comes)
@@ -1243,7 +1245,7 @@ class QuickhullWorkspace {
         LD depth = 0.625L * tl;
         for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) {
           const int v = gv_[t];
-          if (!redundant_[v] || vbegin_[v + 1] - vbegin_[v] < d) continue;
+          if (!dropped_on_d_groups(v, d)) continue;
           const LD e = below(v, f);
           if (!(e > depth)) continue;
           bool on = true;
@@ -1259,16 +1261,18 @@ class QuickhullWorkspace {
     }
   }
 
-  /// A fresh stamp for nmark_ (per group: the stamp of its last visit).
-  unsigned next_group_stamp() {
-    const std::size_t num_groups = group_begin_.size() - 1;
-    if (nmark_.size() < num_groups) nmark_.assign(num_groups, 0);
-    if (++stamp_ == 0) {
-      std::fill(nmark_.begin(), nmark_.end(), 0);
-      stamp_ = 1;
+  /// A fresh stamp for `marks` (at least `size` entries; all cleared when the counter wraps).
+  static unsigned next_stamp(std::vector<unsigned>& marks, unsigned& stamp, std::size_t size) {
+    if (marks.size() < size) marks.assign(size, 0);
+    if (++stamp == 0) {
+      std::fill(marks.begin(), marks.end(), 0);
+      stamp = 1;
     }
-    return stamp_;
+    return stamp;
   }
+
+  /// A fresh stamp for nmark_ (per group: the stamp of its last visit).
+  unsigned next_group_stamp() { return next_stamp(nmark_, stamp_, group_begin_.size() - 1); }
 
   /// Calls fn(h) once for every group h adjacent to group g through a simplex ridge.
   template <typename Fn>
@@ -1296,14 +1300,10 @@ class QuickhullWorkspace {
 
   /// Stamps the points [first, last) in pmark_ with a fresh stamp, which it returns.
   unsigned stamp_points(const int* first, const int* last) {
-    const std::size_t n = static_cast<std::size_t>(engine_.num_points());
-    if (pmark_.size() < n) pmark_.assign(n, 0);
-    if (++pstamp_ == 0) {
-      std::fill(pmark_.begin(), pmark_.end(), 0);
-      pstamp_ = 1;
-    }
-    for (const int* v = first; v != last; ++v) pmark_[static_cast<std::size_t>(*v)] = pstamp_;
-    return pstamp_;
+    const unsigned stamp =
+        next_stamp(pmark_, pstamp_, static_cast<std::size_t>(engine_.num_points()));
+    for (const int* v = first; v != last; ++v) pmark_[static_cast<std::size_t>(*v)] = stamp;
+    return stamp;
   }
 
   /// merge_overlapping(): group g was joined to another in this pass, or is a split simplex.

@@ -910,8 +910,6 @@ class QuickhullEngine {
     free_.push_back(f);
   }
 
-  /// Keeps q (within tol of facet f's plane) so that it is re-checked when f is deleted: a
-  /// coplanar facet's replacement may pass below it (Qhull's coplanar sets).
   /// Files q (not a vertex) with the new facets: outside set of the first one it is more than
   /// tol above, else dropped (inside). A point dropped within tol of a new facet's plane is
   /// kept for recheck_dropped().
@@ -956,6 +954,21 @@ class QuickhullEngine {
     }
     recheck_.clear();
     return any;
+  }
+
+  /// The new facet point q lies farthest above, if more than tol above it, else -1; *top gets
+  /// that largest distance.
+  int farthest_new_facet(int q, Real* top) const {
+    int best = -1;
+    *top = -std::numeric_limits<Real>::infinity();
+    for (const int nf : newf_) {
+      const Real dist = distance(nf, point(q));
+      if (dist > *top) {
+        *top = dist;
+        best = nf;
+      }
+    }
+    return *top > tol_ ? best : -1;
   }
 
   void push_outside(int f, int q, Real dist) {
@@ -1433,39 +1446,31 @@ class QuickhullEngine {
     // (or is re-queued), then the others. A removed vertex within 2 tol of the new cone is
     // kept for recheck_dropped(): a later insertion that deletes facets it is below can cut
     // the surface in under it (bug B21).
-    for (int round = 0; round < 2; ++round) {
-      for (const int f : visible_) {
-        const bool coplanar = any_coplanar && !(fvd_[f] > 0);
-        if (coplanar != (round == 0)) continue;
-        const int* v = fverts(f);
-        for (int k = 0; k < d; ++k) {
-          const int q = v[k];
-          if (vstamp_[q] == stamp_) continue;
-          vstamp_[q] = stamp_;
-          int best = -1;
-          Real best_dist = tol_;
-          Real top = -std::numeric_limits<Real>::infinity();
-          for (const int nf : newf_) {
-            const Real dist = distance(nf, point(q));
-            top = std::max(top, dist);
-            if (dist > best_dist) {
-              best_dist = dist;
-              best = nf;
-            }
-          }
-          if (!coplanar || best < 0) {
-            if (top > -2 * tol_) recheck_.push_back(q);
-            continue;
-          }
-          if (strict) {
-            discard_new_facets();
-            return false;
-          }
-          lost_.push_back(q);
-          lost_.push_back(best);
+    const auto coplanar = [&](int f) { return any_coplanar && !(fvd_[f] > 0); };
+    // Vertex k of deleted facet f, each vertex once (-2 when seen): the new facet it is more
+    // than tol above, or -1
+    const auto removed = [&](int f, int k) {
+      const int q = fverts(f)[k];
+      if (vstamp_[q] == stamp_) return -2;
+      vstamp_[q] = stamp_;
+      Real top = 0;
+      const int best = farthest_new_facet(q, &top);
+      if ((best < 0 || !coplanar(f)) && top > -2 * tol_) recheck_.push_back(q);
+      return best;
+    };
+    for (const int f : visible_)
+      for (int k = 0; k < d && coplanar(f); ++k) {
+        const int best = removed(f, k);
+        if (best < 0) continue;
+        if (strict) {
+          discard_new_facets();
+          return false;
         }
+        lost_.push_back(fverts(f)[k]);
+        lost_.push_back(best);
       }
-    }
+    for (const int f : visible_)
+      for (int k = 0; k < d && !coplanar(f); ++k) removed(f, k);
     // Commit: re-link kept facets, retire deleted ones, redistribute their outside points.
     if (!strict) dirty_ = true;
     for (std::size_t i = 0; i < horizon_.size(); ++i) {
@@ -1560,7 +1565,8 @@ class QuickhullEngine {
   std::vector<int> pnext_;
   std::vector<int> vstamp_;   // per point: stamp_ of the last insertion that visited it
   std::vector<int> lost_;     // (vertex, new facet) pairs re-queued by a last-resort insertion
-  std::vector<int> recheck_;  // classify_new(): points dropped in a new facet's plane
+  std::vector<int> recheck_;  // recheck_dropped(): dropped points and removed vertices near
+                              // the new cones
   std::vector<int> deferred_, retry_;  // points whose insertion failed, retried later
   // build_exact3
   std::vector<Real> fbound_;  // per facet: error bound of its double plane distance
