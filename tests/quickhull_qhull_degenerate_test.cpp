@@ -218,6 +218,26 @@ TEST(QuickhullVsQhullDegenerate, RemovedVerticesStayInside) {
   }
 }
 
+// Bug B22 (found by a sweep of 3000 seeds per noise level in session 18): the same family.
+// The simplicial surface of seed 1741 (noise 2e-14) was convex within tol at every ridge, yet
+// corner 0, a vertex of 6 simplices, lay 0.69 above 25 others (volume 15.62 for 16). Seeds
+// 581, 1550, 364, 752 and 1067 had points 1.7 tol to 0.45 outside in the same way. Once the
+// queue is empty the build now tests every point against every facet, and sends those
+// outside to the repair pass.
+TEST(QuickhullVsQhullDegenerate, EveryPointIsTestedAgainstEveryFacet) {
+  struct Case {
+    unsigned seed;
+    double noise;
+  };
+  for (const Case c : {Case{1741, 2e-14}, Case{581, 5e-14}, Case{1550, 7e-14}, Case{364, 1e-13},
+                       Case{752, 2e-13}, Case{1067, 2e-13}}) {
+    expect_noisy_cube_matches_qhull(c.seed, c.noise);
+    std::mt19937 rng(c.seed);
+    expect_simplices_contain_every_point(cube_with_noisy_faces(4, 80, rng, c.noise),
+                                         "seed " + std::to_string(c.seed), 1.0, 16.0);
+  }
+}
+
 // Bug B16 (found by a sweep in session 16): the same family with noise 1e-13 (~3 tol) and
 // 3e-14 (0.85 tol). A group of simplices along a 2-face of the cube kept only the four
 // corners of that square as extreme vertices: a facet spanning a 2-flat. No neighbour's plane

@@ -149,7 +149,14 @@ class QuickhullEngine {
       // A cone that was not ambiguous is not tested for convexity (cone_convex()), yet over a
       // horizon reflex within tol it can be reflex by more than tol: a vertex more than tol
       // above a neighbouring facet (bug B15, a 4-D noisy cube). The repair pass re-inserts it.
-      if (!dirty_ && round == 0 && !surface_convex()) dirty_ = true;
+      // Nor does convexity at every ridge make the surface the boundary of a convex set
+      // (bug B22, a 4-D noisy cube: a vertex of 6 simplices 0.69 above 25 others): every point
+      // is tested against every facet, those outside go to the repair pass with the deferred
+      // ones.
+      if (!dirty_ && round == 0) {
+        if (!surface_convex()) dirty_ = true;
+        if (defer_outside_points() > 0) dirty_ = true;
+      }
       if (!dirty_) break;
       dirty_ = false;
       const bool last = round >= kMaxRepairRounds;
@@ -725,6 +732,69 @@ class QuickhullEngine {
           return false;
     }
     return true;
+  }
+
+  /// Appends to deferred_ every point more than tol above an alive facet, judged as
+  /// surface_convex() judges (the engine plane, and where that says yes the accurate plane
+  /// through the facet's vertices), and returns their number. A point in the ball about the
+  /// points' mean that every facet's plane keeps more than tol/2 clear of is inside without a
+  /// test. The m others (hull vertices among them) are tested by matrix products of blocks of
+  /// points and facets: O(n d + F d + m F d). Skipped (0) beyond kContainmentBudget
+  /// point-facet pairs (e.g. a 2-D hull of more than 2048 points on a circle, which would cost
+  /// far more than the build).
+  int defer_outside_points() {
+    const int d = dim();
+    Real c[kHullMaxDim] = {};
+    for (int q = 0; q < n_; ++q)
+      for (int i = 0; i < d; ++i) c[i] += point(q)[i];
+    for (int i = 0; i < d; ++i) c[i] /= n_;
+    Real r = std::numeric_limits<Real>::infinity();
+    int facets = 0;
+    for (int f = 0; f < facet_capacity(); ++f)
+      if (falive_[f]) {
+        r = std::min(r, -distance(f, c));
+        ++facets;
+      }
+    const Real reach = r + Real(0.5) * tol_;
+    const Real reach2 = reach > 0 ? reach * reach : Real(-1);
+    near_.clear();
+    for (int q = 0; q < n_; ++q) {
+      const Real* x = point(q);
+      Real s = 0;
+      for (int i = 0; i < d; ++i) s += (x[i] - c[i]) * (x[i] - c[i]);
+      if (s > reach2) near_.push_back(q);
+    }
+    if (static_cast<double>(near_.size()) * facets > kContainmentBudget) return 0;
+    // blocks of kPoints points (d x m) times blocks of kFacets facets (d x nb): m x nb
+    constexpr int kPoints = 256, kFacets = 64;
+    near_pts_.resize(static_cast<std::size_t>(kPoints) * (d + kFacets));
+    using Block = Eigen::Map<const Eigen::Matrix<Real, Dim, Eigen::Dynamic>>;
+    int count = 0;
+    for (std::size_t p0 = 0; p0 < near_.size(); p0 += kPoints) {
+      const int m = static_cast<int>(std::min<std::size_t>(kPoints, near_.size() - p0));
+      for (int k = 0; k < m; ++k)
+        std::copy(point(near_[p0 + k]), point(near_[p0 + k]) + d, near_pts_.data() + k * d);
+      const Block xs(near_pts_.data(), d, m);
+      for (int f0 = 0; f0 < facet_capacity(); f0 += kFacets) {
+        const int nb = std::min(kFacets, facet_capacity() - f0);
+        Eigen::Map<Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic>> e(
+            near_pts_.data() + kPoints * d, m, nb);  // point p0 + k, facet f0 + j
+        e.noalias() = xs.transpose() * Block(fnormal(f0), d, nb);
+        for (int j = 0; j < nb; ++j) {
+          const int f = f0 + j;
+          if (!falive_[f] || !(e.col(j).maxCoeff() > fb_[f] + tol_)) continue;
+          for (int k = 0; k < m; ++k) {
+            const int q = near_[p0 + k];
+            if (q < 0 || !(distance(f, point(q)) > tol_) || !(accurate_distance(f, q) > tol_))
+              continue;
+            deferred_.push_back(q);
+            near_[p0 + k] = -1;  // (listed once)
+            ++count;
+          }
+        }
+      }
+    }
+    return count;
   }
 
   /// Distance of point q above the hyperplane through facet f's vertices: f's engine normal
@@ -1537,7 +1607,8 @@ class QuickhullEngine {
   Real rotate_tol_ = 0;
   Real sliver_height_ = 0;  // facets lower than this get double-double planes
   static constexpr int kMaxRepairRounds = 8;
-  static constexpr double kRepairBudget = 1 << 26;  // point-facet pairs of a full repair scan
+  static constexpr double kRepairBudget = 1 << 26;       // point-facet pairs of a full repair scan
+  static constexpr double kContainmentBudget = 1 << 22;  // of defer_outside_points()
   int stamp_ = 0;
   int skipped_ = 0;
   bool dirty_ = false;
@@ -1568,6 +1639,8 @@ class QuickhullEngine {
   std::vector<int> recheck_;  // recheck_dropped(): dropped points and removed vertices near
                               // the new cones
   std::vector<int> deferred_, retry_;  // points whose insertion failed, retried later
+  std::vector<int> near_;              // defer_outside_points(): points outside its ball
+  std::vector<Real> near_pts_;         // a block of their coordinates, and its distances
   // build_exact3
   std::vector<Real> fbound_;  // per facet: error bound of its double plane distance
   Real ext_maxabs_ = 0, ext_radius_ = 0;
