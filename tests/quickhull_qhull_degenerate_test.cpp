@@ -238,6 +238,18 @@ TEST(QuickhullVsQhullDegenerate, EveryPointIsTestedAgainstEveryFacet) {
   }
 }
 
+// Bug B23 (found by the same sweep): seed 254 with noise 1e-14 (0.27 tol) came out with volume
+// 17.38 for 16 and two facets on one hyperplane, every point inside and every ridge convex
+// within tol. Its simplices folded over each other within a face, and the simplicial surface
+// had no consistent orientation (step 8 fell back to a per-facet sum, which counts the overlap
+// twice). Such a tolerance-based build now goes to the exact construction.
+TEST(QuickhullVsQhullDegenerate, UnorientableToleranceBuildsGoExact) {
+  expect_noisy_cube_matches_qhull(254, 1e-14);
+  std::mt19937 rng(254);
+  expect_simplices_contain_every_point(cube_with_noisy_faces(4, 80, rng, 1e-14), "seed 254", 1.0,
+                                       16.0);
+}
+
 // Bug B16 (found by a sweep in session 16): the same family with noise 1e-13 (~3 tol) and
 // 3e-14 (0.85 tol). A group of simplices along a 2-face of the cube kept only the four
 // corners of that square as extreme vertices: a facet spanning a 2-flat. No neighbour's plane

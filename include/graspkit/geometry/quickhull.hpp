@@ -833,7 +833,8 @@ class QuickhullWorkspace {
     //    consistently over the closed simplicial surface (oriented_volume); the sum of
     //    area_f * (b_f - n_f^T c) / d over the facets only if no consistent orientation exists.
     Real vol = oriented_volume(d, c, seeded && d >= 4, exact);
-    if (!(vol >= 0)) vol = facet_cone_volume(num_groups, d, c, tol, seeded, exact, options);
+    unoriented_ = !(vol >= 0);
+    if (unoriented_) vol = facet_cone_volume(num_groups, d, c, tol, seeded, exact, options);
     hull_.volume_ = static_cast<Scalar>(vol);
   }
 
@@ -2130,6 +2131,8 @@ class QuickhullWorkspace {
   std::vector<int> span_idx_;          // step 6b: a group's extreme vertices
   std::vector<int> common_;            // exact_vertex(): points on all of a vertex's facets
   std::vector<int> cand_;              // merge_overlapping: the groups joining a group
+  // extract(): the simplicial surface had no consistent orientation (step 8; bug B23)
+  bool unoriented_ = false;
   std::vector<std::pair<int, int>> tried_, failed_;  // merge_overlapping: root pairs that
                                                      // did not fit (all passes, this pass)
   std::vector<unsigned> nmark_;  // join_coplanar_neighbours: per group, the stamp of its visit
@@ -2213,6 +2216,19 @@ void QuickhullWorkspace<Scalar, Dim>::run(const QuickhullOptions<Scalar>& option
       }
     }
     extract(options, tol);
+    // A tolerance-based surface that cannot be oriented consistently folds over itself (bug
+    // B23: a 4-D noisy cube whose simplices covered part of a face twice, volume 17.38 for
+    // 16, every point inside and every ridge convex within tol): the exact construction.
+    if (!exact && unoriented_ && may_build_exact && d >= 4) {
+      if (engine_.build_exact(tol)) {
+        exact = true;
+        skipped_ = 0;
+      } else {  // (as above: rebuild what was there)
+        engine_.compute_rank(tol);
+        skipped_ = tolerance_build(tol, radius, maxabs, d, false);
+      }
+      extract(options, tol);
+    }
     // a collapsed tolerance-based build (bug B8) contains every point through wrong planes;
     // the exact construction cannot collapse
     if (!exact) skipped_ = std::max(skipped_, beyond_vertex_support(tol));
