@@ -2200,19 +2200,22 @@ void QuickhullWorkspace<Scalar, Dim>::run(const QuickhullOptions<Scalar>& option
       if (!exact) engine_.compute_rank(tol);  // (resets the pivots for the build below)
       may_build_exact = false;                // it failed: do not retry it below
     }
+    // The exact construction in place of a failed tolerance-based build; where it cannot
+    // close a horizon (the filter's bound was too tight), the tolerance-based build again.
+    const auto rebuild_exact = [&] {
+      exact = engine_.build_exact(tol);
+      if (exact) {
+        skipped_ = 0;
+      } else {
+        engine_.compute_rank(tol);
+        skipped_ = tolerance_build(tol, radius, maxabs, d, false);
+      }
+    };
     if (!exact) {
       skipped_ = tolerance_build(tol, radius, maxabs, d, may_build_exact);
       if (d >= 4) {
         if (skipped_ == 0) skipped_ = simplicial_support_shortfall(tol);
-        if (skipped_ > 0 && may_build_exact) {
-          exact = engine_.build_exact(tol);
-          if (exact) {
-            skipped_ = 0;
-          } else {  // (a horizon that did not close: the filter's bound was too tight)
-            engine_.compute_rank(tol);
-            skipped_ = tolerance_build(tol, radius, maxabs, d, false);
-          }
-        }
+        if (skipped_ > 0 && may_build_exact) rebuild_exact();
       }
     }
     extract(options, tol);
@@ -2220,13 +2223,7 @@ void QuickhullWorkspace<Scalar, Dim>::run(const QuickhullOptions<Scalar>& option
     // B23: a 4-D noisy cube whose simplices covered part of a face twice, volume 17.38 for
     // 16, every point inside and every ridge convex within tol): the exact construction.
     if (!exact && unoriented_ && may_build_exact && d >= 4) {
-      if (engine_.build_exact(tol)) {
-        exact = true;
-        skipped_ = 0;
-      } else {  // (as above: rebuild what was there)
-        engine_.compute_rank(tol);
-        skipped_ = tolerance_build(tol, radius, maxabs, d, false);
-      }
+      rebuild_exact();
       extract(options, tol);
     }
     // a collapsed tolerance-based build (bug B8) contains every point through wrong planes;

@@ -785,8 +785,7 @@ class QuickhullEngine {
           if (!falive_[f] || !(e.col(j).maxCoeff() > fb_[f] + tol_)) continue;
           for (int k = 0; k < m; ++k) {
             const int q = near_[p0 + k];
-            if (q < 0 || !(distance(f, point(q)) > tol_) || !(accurate_distance(f, q) > tol_))
-              continue;
+            if (q < 0 || !(e(k, j) > fb_[f] + tol_) || !(accurate_distance(f, q) > tol_)) continue;
             deferred_.push_back(q);
             near_[p0 + k] = -1;  // (listed once)
             ++count;
@@ -1006,7 +1005,10 @@ class QuickhullEngine {
   /// it was below. The points classify_new() dropped within tol of a new facet's plane and the
   /// vertices commit() removed within 2 tol of the cone are tested against every alive facet
   /// when the queue is empty; one more than tol outside is filed with the facet it is farthest
-  /// above. True if any was. O(k F d) for k such points.
+  /// above. True if any was. O(k F d) for k such points. Containment as such is guaranteed by
+  /// defer_outside_points() at the end of the build (bug B22); this list is kept because it
+  /// files its points while the queue still runs, and it is the only check of hulls above the
+  /// budgets of that scan and of the repair pass (kContainmentBudget, kRepairBudget).
   bool recheck_dropped() {
     if (recheck_.empty()) return false;
     int facets = 0;
