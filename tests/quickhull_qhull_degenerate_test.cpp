@@ -250,6 +250,19 @@ TEST(QuickhullVsQhullDegenerate, UnorientableToleranceBuildsGoExact) {
                                        16.0);
 }
 
+// Bug B24 (found by the same sweep): groups left with three extreme vertices in 4-D, so a
+// facet whose vertices span only a 2-flat. Seed 2686 (noise 1e-13, exact build): two simplices
+// whose face points lie on only three groups; no neighbour's plane holds both, but one holds
+// each. Step 6 now hands such a fragment's simplices to the neighbours one by one. Seed 2944
+// (2e-13, tolerance build): three simplices with one inherited plane whose extreme vertices
+// all lie on a neighbour's plane and whose face points lie 3-5 tol below it; no neighbour
+// takes a simplex. Such a group now joins the neighbour whose plane holds its extreme
+// vertices (Qhull merges a facet with fewer than Dim vertices into its best neighbour).
+TEST(QuickhullVsQhullDegenerate, FacetsWithFewerThanDimVerticesDissolve) {
+  expect_noisy_cube_matches_qhull(2686, 1e-13);
+  expect_noisy_cube_matches_qhull(2944, 2e-13);
+}
+
 // Bug B16 (found by a sweep in session 16): the same family with noise 1e-13 (~3 tol) and
 // 3e-14 (0.85 tol). A group of simplices along a 2-face of the cube kept only the four
 // corners of that square as extreme vertices: a facet spanning a 2-flat. No neighbour's plane

@@ -478,6 +478,7 @@ class QuickhullWorkspace {
     parent_.resize(static_cast<std::size_t>(s));
     for (int a = 0; a < s; ++a) parent_[a] = a;
     fold_.assign(static_cast<std::size_t>(s), 0);
+    off_plane_.assign(static_cast<std::size_t>(n), 0);
     split_.assign(static_cast<std::size_t>(s), 0);
     orient_.assign(static_cast<std::size_t>(s), 2);  // 2: not computed yet
     fit_.assign(static_cast<std::size_t>(s), 0);
@@ -737,7 +738,8 @@ class QuickhullWorkspace {
         // no group's plane holds the fragment: one plane for it and a neighbour (bug B16),
         // unless step 6b will restore vertices that make it a facet
         if (target < 0 && seeded && d >= 4 && !restorable_span(g, d, tol) &&
-            join_neighbour(g, d, tol, true)) {
+            (join_neighbour(g, d, tol, true) || dissolve_fragment(g, d, tol) ||
+             (extreme < d && merge_degenerate(g, d, tol)))) {
           merged = true;
           continue;
         }
@@ -1119,7 +1121,16 @@ class QuickhullWorkspace {
   /// Step 5/6b: vertex v was dropped though it lies on d or more groups (its incident normals
   /// span R^d only within span_tol), so 6b or 6c may restore it.
   bool dropped_on_d_groups(int v, int d) const {
-    return redundant_[v] && vbegin_[v + 1] - vbegin_[v] >= d;
+    return redundant_[v] && vbegin_[v + 1] - vbegin_[v] >= d &&
+           !off_plane_[static_cast<std::size_t>(v)];
+  }
+
+  /// Steps 6b/6c: whether vertex v lies within `limit` of the plane of every group it is on.
+  bool on_its_groups(int v, int d, long double limit) const {
+    for (int w = vbegin_[v]; w < vbegin_[v + 1]; ++w)
+      if (!(std::abs(group_plane_distance(v, incid_[static_cast<std::size_t>(w)], d)) <= limit))
+        return false;
+    return true;
   }
 
   /// Step 6: whether group g's extreme vertices, with the dropped ones that lie on d or more
@@ -1221,6 +1232,153 @@ class QuickhullWorkspace {
     return true;
   }
 
+  /// Step 6 (a fragment that no group's plane holds and that joins no neighbour): hands each
+  /// simplex of group g to an adjacent group whose plane holds the simplex's vertices, with the
+  /// group's own and those of the simplices it already took, within a slab of 0.99 tol that
+  /// includes the plane (the rule of group_by_seed_planes), or within the group's own spread
+  /// if that is wider. A simplex whose free neighbours are
+  /// g's own simplices follows one that was handed on; of several groups, the thinnest slab
+  /// wins. All or nothing: true if every simplex of g found a group (g and the groups that
+  /// took its simplices are marked in joined_). The planes stay, so every input point stays
+  /// within tol above them. O(k² d²) for k simplices (a fragment has a few).
+  bool dissolve_fragment(int g, int d, Real tol) {
+    using LD = long double;
+    const LD limit = 0.99L * static_cast<LD>(tol);
+    const int b0 = group_begin_[g], k = group_begin_[g + 1] - b0;
+    dest_.assign(static_cast<std::size_t>(k), -1);
+    slabs_.clear();  // the groups taking simplices: (group, lowest, highest distance)
+    const auto slab_of = [&](int h) -> std::size_t {
+      for (std::size_t i = 0; i < slabs_.size(); ++i)
+        if (slabs_[i].group == h) return i;
+      Slab e{h, 0, 0};  // (0: the plane itself)
+      for (int t = gvbegin_[h]; t < gvbegin_[h + 1]; ++t) {
+        const LD x = group_plane_distance(gv_[t], h, d);
+        e.lo = std::min(e.lo, x);
+        e.hi = std::max(e.hi, x);
+      }
+      slabs_.push_back(e);
+      return slabs_.size() - 1;
+    };
+    for (int open = k, progress = 1; open > 0 && progress;) {
+      progress = 0;
+      for (int i = 0; i < k; ++i) {
+        if (dest_[static_cast<std::size_t>(i)] >= 0) continue;
+        const int f = simp_[gsimp_[b0 + i]];
+        const int* v = engine_.fverts(f);
+        const int* nb = engine_.fnbrs(f);
+        int best = -1;
+        LD best_lo = 0, best_hi = 0;
+        for (int j = 0; j < d; ++j) {
+          const int a = loc_[nb[j]];
+          int h = group_[a];
+          if (h == g) {  // a simplex of g: the group it went to, if any
+            int at = 0;
+            while (gsimp_[b0 + at] != a) ++at;
+            h = dest_[static_cast<std::size_t>(at)];
+            if (h < 0) continue;
+          } else if (cannot_join(h) || gflat_[static_cast<std::size_t>(h)]) {
+            continue;
+          }
+          const Slab e = slabs_[slab_of(h)];
+          // (a group whose own vertices spread a little more keeps that spread)
+          const LD allowed = std::max(limit, e.hi - e.lo);
+          LD lo = e.lo, hi = e.hi;
+          for (int c = 0; c < d && hi - lo <= allowed; ++c) {
+            const LD x = group_plane_distance(v[c], h, d);
+            lo = std::min(lo, x);
+            hi = std::max(hi, x);
+          }
+          if (hi - lo <= allowed && (best < 0 || hi - lo < best_hi - best_lo)) {
+            best = h;
+            best_lo = lo;
+            best_hi = hi;
+          }
+        }
+        if (best < 0) continue;
+        Slab& e = slabs_[slab_of(best)];
+        e.lo = best_lo;
+        e.hi = best_hi;
+        dest_[static_cast<std::size_t>(i)] = best;
+        --open;
+        progress = 1;
+      }
+      if (open == 0) break;
+    }
+    if (std::find(dest_.begin(), dest_.end(), -1) != dest_.end()) return false;
+    // (no simplex outside g has a parent in g: g is one union-find class)
+    for (int i = 0; i < k; ++i) {
+      const int h = dest_[static_cast<std::size_t>(i)];
+      parent_[gsimp_[b0 + i]] = find(gsimp_[group_begin_[h]]);
+      joined_[static_cast<std::size_t>(h)] = std::max<unsigned char>(joined_[h], 1);
+    }
+    joined_[static_cast<std::size_t>(g)] = 2;
+    return true;
+  }
+
+  /// Step 6 (a fragment with fewer than d extreme vertices that no group's plane holds, that
+  /// joins no neighbour and whose simplices no neighbours take): g is no facet, since its
+  /// extreme vertices do not span a hyperplane, and it joins an adjacent group h whose normal
+  /// agrees with g's and whose plane holds those vertices together with h's own within a slab
+  /// of 0.99 tol that includes the plane (or within h's own spread, if wider). Of those, the
+  /// plane nearest to all of g's vertices wins (the least spread of g's and h's vertices
+  /// together). The group keeps h's plane, which holds every input point; g's dropped vertices
+  /// may lie further below it (they are no hull vertices; join_into() keeps 6b and 6c from
+  /// restoring them). Qhull merges a facet with fewer than d vertices into its best neighbour in
+  /// the same way (its "degenerate" merge). True if g joined a group (both are marked in joined_).
+  /// O(neighbours · vertices · d).
+  bool merge_degenerate(int g, int d, Real tol) {
+    using LD = long double;
+    const LD limit = 0.99L * static_cast<LD>(tol);
+    const LD* ng = gnormal_.data() + static_cast<std::size_t>(g) * d;
+    int best = -1;
+    LD best_spread = 0;
+    for_each_joinable_neighbour(g, d, [&](int h) {
+      if (gflat_[static_cast<std::size_t>(h)]) return;
+      const LD* nh = gnormal_.data() + static_cast<std::size_t>(h) * d;
+      LD cs = 0;
+      for (int i = 0; i < d; ++i) cs += ng[i] * nh[i];
+      if (!(cs > 0.5L)) return;
+      LD lo = 0, hi = 0;  // (0: the plane itself)
+      for (int t = gvbegin_[h]; t < gvbegin_[h + 1]; ++t) {
+        const LD x = group_plane_distance(gv_[t], h, d);
+        lo = std::min(lo, x);
+        hi = std::max(hi, x);
+      }
+      const LD allowed = std::max(limit, hi - lo);
+      LD all_lo = lo, all_hi = hi;  // with g's dropped vertices
+      for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) {
+        const LD x = group_plane_distance(gv_[t], h, d);
+        all_lo = std::min(all_lo, x);
+        all_hi = std::max(all_hi, x);
+        if (redundant_[gv_[t]]) continue;
+        lo = std::min(lo, x);
+        hi = std::max(hi, x);
+        if (!(hi - lo <= allowed)) return;
+      }
+      if (best < 0 || all_hi - all_lo < best_spread) {
+        best = h;
+        best_spread = all_hi - all_lo;
+      }
+    });
+    if (best < 0) return false;
+    join_into(g, best, d, tol);
+    return true;
+  }
+
+  /// Step 6: group g joins group h and takes h's plane (a seeded group's root is the seed
+  /// whose plane it takes: h's). g's dropped vertices more than tol off that plane are marked
+  /// in off_plane_, so that 6b and 6c do not restore them. Both are marked in joined_.
+  void join_into(int g, int h, int d, Real tol) {
+    for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) {
+      const int v = gv_[t];
+      if (redundant_[v] && !(std::abs(group_plane_distance(v, h, d)) <= tol))
+        off_plane_[static_cast<std::size_t>(v)] = 1;
+    }
+    parent_[find(gsimp_[group_begin_[g]])] = find(gsimp_[group_begin_[h]]);
+    joined_[static_cast<std::size_t>(g)] = 2;
+    joined_[static_cast<std::size_t>(h)] = 1;
+  }
+
   /// Step 6c: for adjacent groups f, g of which g has no extreme vertex more than tol/2 below
   /// f's plane, g keeps its dropped vertex (step 5: on d or more groups, and within 0.99 tol
   /// of each of their planes) that lies deepest below f's plane, if deeper than 0.625 tol.
@@ -1249,10 +1407,7 @@ class QuickhullWorkspace {
           if (!dropped_on_d_groups(v, d)) continue;
           const LD e = below(v, f);
           if (!(e > depth)) continue;
-          bool on = true;
-          for (int w = vbegin_[v]; w < vbegin_[v + 1] && on; ++w)
-            on = std::abs(below(v, incid_[static_cast<std::size_t>(w)])) <= 0.99L * tl;
-          if (on) {
+          if (on_its_groups(v, d, 0.99L * tl)) {
             pick = v;
             depth = e;
           }
@@ -2117,6 +2272,9 @@ class QuickhullWorkspace {
   std::vector<long double> gnormal_, goffset_;
   std::vector<Real> res_;
   std::vector<unsigned char> redundant_, gflat_, fold_;
+  // per point: a dropped vertex that a join left more than tol off a plane it lies on
+  // (merge_degenerate); steps 6b and 6c do not restore it
+  std::vector<unsigned char> off_plane_;
   std::vector<unsigned char> split_;  // per simplex: split off a non-coplanar group
   std::vector<int> bad_;              // groups to split in this pass
   std::vector<signed char> orient_;
@@ -2131,6 +2289,12 @@ class QuickhullWorkspace {
   std::vector<int> span_idx_;          // step 6b: a group's extreme vertices
   std::vector<int> common_;            // exact_vertex(): points on all of a vertex's facets
   std::vector<int> cand_;              // merge_overlapping: the groups joining a group
+  struct Slab {
+    int group;
+    long double lo, hi;
+  };
+  std::vector<int> dest_;    // dissolve_fragment: per simplex of the fragment, its new group
+  std::vector<Slab> slabs_;  // dissolve_fragment: the slabs of the groups taking simplices
   // extract(): the simplicial surface had no consistent orientation (step 8; bug B23)
   bool unoriented_ = false;
   std::vector<std::pair<int, int>> tried_, failed_;  // merge_overlapping: root pairs that
