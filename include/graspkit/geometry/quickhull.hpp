@@ -1323,8 +1323,9 @@ class QuickhullWorkspace {
   /// plane nearest to all of g's vertices wins (the least spread of g's and h's vertices
   /// together). The group keeps h's plane, which holds every input point; g's dropped vertices
   /// may lie further below it (they are no hull vertices; join_into() keeps 6b and 6c from
-  /// restoring them). Qhull merges a facet with fewer than d vertices into its best neighbour in
-  /// the same way (its "degenerate" merge). True if g joined a group (both are marked in joined_).
+  /// restoring them). Qhull merges its degenerate facets (too few neighbours) and redundant ones
+  /// (vertices a subset of a neighbour's) into a neighbour in the same spirit. True if g joined
+  /// a group (both are marked in joined_).
   /// O(neighbours · vertices · d).
   bool merge_degenerate(int g, int d, Real tol) {
     using LD = long double;
