@@ -188,6 +188,15 @@ TEST(QuickhullVsQhullDegenerate, ThinTrianglesOfExactBuildsKeepTheirVertices) {
   }
 }
 
+// The 4-D noisy cube of `seed`: merged hull against Qhull (expect_noisy_cube_matches_qhull),
+// and its simplicial hull holds every point within tol, with volume 16.
+void expect_noisy_cube_and_simplices(unsigned seed, double noise) {
+  expect_noisy_cube_matches_qhull(seed, noise);
+  std::mt19937 rng(seed);
+  expect_simplices_contain_every_point(cube_with_noisy_faces(4, 80, rng, noise),
+                                       "seed " + std::to_string(seed), 1.0, 16.0);
+}
+
 // Bug B19 (found by a sweep in session 17): 4-D cube corners plus face points with noise
 // 3e-14 (0.85 tol). On seed 162 corner 5 lay 0.5 outside the hull, whose volume came out
 // 15.76 for 16: an insertion dropped it as inside because it lay in the hyperplane of a new
@@ -195,10 +204,7 @@ TEST(QuickhullVsQhullDegenerate, ThinTrianglesOfExactBuildsKeepTheirVertices) {
 // horizon. Points dropped within tol of a new facet's plane are now tested against every
 // facet once the queue is empty.
 TEST(QuickhullVsQhullDegenerate, PointsInANewFacetsHyperplaneAreNotLost) {
-  expect_noisy_cube_matches_qhull(162, 3e-14);
-  std::mt19937 rng(162);
-  expect_simplices_contain_every_point(cube_with_noisy_faces(4, 80, rng, 3e-14), "seed 162", 1.0,
-                                       16.0);
+  expect_noisy_cube_and_simplices(162, 3e-14);
 }
 
 // Bug B21 (found by a sweep in session 17): the same family with noise 5e-14 (1.4 tol),
@@ -210,12 +216,7 @@ TEST(QuickhullVsQhullDegenerate, RemovedVerticesStayInside) {
   // (seed 202: the first version of the fix skipped the check of a coplanar deleted facet's
   // vertex that a non-coplanar deleted facet had listed first, and built a hull of volume
   // 16.54 with a point 1.37 tol outside)
-  for (const unsigned seed : {63u, 202u}) {
-    expect_noisy_cube_matches_qhull(seed, 5e-14);
-    std::mt19937 rng(seed);
-    expect_simplices_contain_every_point(cube_with_noisy_faces(4, 80, rng, 5e-14),
-                                         "seed " + std::to_string(seed), 1.0, 16.0);
-  }
+  for (const unsigned seed : {63u, 202u}) expect_noisy_cube_and_simplices(seed, 5e-14);
 }
 
 // Bug B22 (found by a sweep of 3000 seeds per noise level in session 18): the same family.
@@ -230,12 +231,8 @@ TEST(QuickhullVsQhullDegenerate, EveryPointIsTestedAgainstEveryFacet) {
     double noise;
   };
   for (const Case c : {Case{1741, 2e-14}, Case{581, 5e-14}, Case{1550, 7e-14}, Case{364, 1e-13},
-                       Case{752, 2e-13}, Case{1067, 2e-13}}) {
-    expect_noisy_cube_matches_qhull(c.seed, c.noise);
-    std::mt19937 rng(c.seed);
-    expect_simplices_contain_every_point(cube_with_noisy_faces(4, 80, rng, c.noise),
-                                         "seed " + std::to_string(c.seed), 1.0, 16.0);
-  }
+                       Case{752, 2e-13}, Case{1067, 2e-13}})
+    expect_noisy_cube_and_simplices(c.seed, c.noise);
 }
 
 // Bug B23 (found by the same sweep): seed 254 with noise 1e-14 (0.27 tol) came out with volume
@@ -244,10 +241,7 @@ TEST(QuickhullVsQhullDegenerate, EveryPointIsTestedAgainstEveryFacet) {
 // had no consistent orientation (step 8 fell back to a per-facet sum, which counts the overlap
 // twice). Such a tolerance-based build now goes to the exact construction.
 TEST(QuickhullVsQhullDegenerate, UnorientableToleranceBuildsGoExact) {
-  expect_noisy_cube_matches_qhull(254, 1e-14);
-  std::mt19937 rng(254);
-  expect_simplices_contain_every_point(cube_with_noisy_faces(4, 80, rng, 1e-14), "seed 254", 1.0,
-                                       16.0);
+  expect_noisy_cube_and_simplices(254, 1e-14);
 }
 
 // Bug B24 (found by the same sweep): groups left with three extreme vertices in 4-D, so a
@@ -257,7 +251,7 @@ TEST(QuickhullVsQhullDegenerate, UnorientableToleranceBuildsGoExact) {
 // (2e-13, tolerance build): three simplices with one inherited plane whose extreme vertices
 // all lie on a neighbour's plane and whose face points lie 3-5 tol below it; no neighbour
 // takes a simplex. Such a group now joins the neighbour whose plane holds its extreme
-// vertices (Qhull merges a facet with fewer than Dim vertices into its best neighbour).
+// vertices (as Qhull merges its degenerate and redundant facets into a neighbour).
 TEST(QuickhullVsQhullDegenerate, FacetsWithFewerThanDimVerticesDissolve) {
   expect_noisy_cube_matches_qhull(2686, 1e-13);
   expect_noisy_cube_matches_qhull(2944, 2e-13);

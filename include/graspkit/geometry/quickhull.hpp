@@ -1125,14 +1125,6 @@ class QuickhullWorkspace {
            !off_plane_[static_cast<std::size_t>(v)];
   }
 
-  /// Steps 6b/6c: whether vertex v lies within `limit` of the plane of every group it is on.
-  bool on_its_groups(int v, int d, long double limit) const {
-    for (int w = vbegin_[v]; w < vbegin_[v + 1]; ++w)
-      if (!(std::abs(group_plane_distance(v, incid_[static_cast<std::size_t>(w)], d)) <= limit))
-        return false;
-    return true;
-  }
-
   /// Step 6: whether group g's extreme vertices, with the dropped ones that lie on d or more
   /// groups (those step 6b restores), span a (d-1)-flat by more than tol.
   bool restorable_span(int g, int d, Real tol) {
@@ -1250,17 +1242,14 @@ class QuickhullWorkspace {
     const auto slab_of = [&](int h) -> std::size_t {
       for (std::size_t i = 0; i < slabs_.size(); ++i)
         if (slabs_[i].group == h) return i;
-      Slab e{h, 0, 0};  // (0: the plane itself)
-      for (int t = gvbegin_[h]; t < gvbegin_[h + 1]; ++t) {
-        const LD x = group_plane_distance(gv_[t], h, d);
-        e.lo = std::min(e.lo, x);
-        e.hi = std::max(e.hi, x);
-      }
+      Slab e{h, 0, 0};
+      group_slab(h, d, &e.lo, &e.hi);
       slabs_.push_back(e);
       return slabs_.size() - 1;
     };
-    for (int open = k, progress = 1; open > 0 && progress;) {
-      progress = 0;
+    int open = k;
+    for (bool progress = true; open > 0 && progress;) {
+      progress = false;
       for (int i = 0; i < k; ++i) {
         if (dest_[static_cast<std::size_t>(i)] >= 0) continue;
         const int f = simp_[gsimp_[b0 + i]];
@@ -1300,11 +1289,10 @@ class QuickhullWorkspace {
         e.hi = best_hi;
         dest_[static_cast<std::size_t>(i)] = best;
         --open;
-        progress = 1;
+        progress = true;
       }
-      if (open == 0) break;
     }
-    if (std::find(dest_.begin(), dest_.end(), -1) != dest_.end()) return false;
+    if (open > 0) return false;
     // (no simplex outside g has a parent in g: g is one union-find class)
     for (int i = 0; i < k; ++i) {
       const int h = dest_[static_cast<std::size_t>(i)];
@@ -1322,11 +1310,11 @@ class QuickhullWorkspace {
   /// of 0.99 tol that includes the plane (or within h's own spread, if wider). Of those, the
   /// plane nearest to all of g's vertices wins (the least spread of g's and h's vertices
   /// together). The group keeps h's plane, which holds every input point; g's dropped vertices
-  /// may lie further below it (they are no hull vertices; join_into() keeps 6b and 6c from
-  /// restoring them). Qhull merges its degenerate facets (too few neighbours) and redundant ones
-  /// (vertices a subset of a neighbour's) into a neighbour in the same spirit. True if g joined
-  /// a group (both are marked in joined_).
-  /// O(neighbours · vertices · d).
+  /// may lie further below it (they are no hull vertices; those more than tol off are marked
+  /// in off_plane_, so that 6b and 6c do not restore them). Qhull merges its degenerate facets (too
+  /// few neighbours) and redundant ones (vertices a subset of a neighbour's) into a neighbour in
+  /// the same spirit. True if g joined a group (both are marked in joined_). O(neighbours ·
+  /// vertices · d).
   bool merge_degenerate(int g, int d, Real tol) {
     using LD = long double;
     const LD limit = 0.99L * static_cast<LD>(tol);
@@ -1339,12 +1327,8 @@ class QuickhullWorkspace {
       LD cs = 0;
       for (int i = 0; i < d; ++i) cs += ng[i] * nh[i];
       if (!(cs > 0.5L)) return;
-      LD lo = 0, hi = 0;  // (0: the plane itself)
-      for (int t = gvbegin_[h]; t < gvbegin_[h + 1]; ++t) {
-        const LD x = group_plane_distance(gv_[t], h, d);
-        lo = std::min(lo, x);
-        hi = std::max(hi, x);
-      }
+      LD lo = 0, hi = 0;
+      group_slab(h, d, &lo, &hi);
       const LD allowed = std::max(limit, hi - lo);
       LD all_lo = lo, all_hi = hi;  // with g's dropped vertices
       for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) {
@@ -1362,22 +1346,28 @@ class QuickhullWorkspace {
       }
     });
     if (best < 0) return false;
-    join_into(g, best, d, tol);
+    for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) {
+      const int v = gv_[t];
+      if (redundant_[v] && !(std::abs(group_plane_distance(v, best, d)) <= tol))
+        off_plane_[static_cast<std::size_t>(v)] = 1;
+    }
+    // (a seeded group's root is the seed whose plane the group takes: best's)
+    parent_[find(gsimp_[group_begin_[g]])] = find(gsimp_[group_begin_[best]]);
+    joined_[static_cast<std::size_t>(g)] = 2;
+    joined_[static_cast<std::size_t>(best)] = 1;
     return true;
   }
 
-  /// Step 6: group g joins group h and takes h's plane (a seeded group's root is the seed
-  /// whose plane it takes: h's). g's dropped vertices more than tol off that plane are marked
-  /// in off_plane_, so that 6b and 6c do not restore them. Both are marked in joined_.
-  void join_into(int g, int h, int d, Real tol) {
-    for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) {
-      const int v = gv_[t];
-      if (redundant_[v] && !(std::abs(group_plane_distance(v, h, d)) <= tol))
-        off_plane_[static_cast<std::size_t>(v)] = 1;
+  /// Step 6: the slab of group h's vertices about its plane (gnormal_, goffset_), the plane
+  /// itself included: *lo <= 0 <= *hi.
+  void group_slab(int h, int d, long double* lo, long double* hi) const {
+    *lo = 0;
+    *hi = 0;
+    for (int t = gvbegin_[h]; t < gvbegin_[h + 1]; ++t) {
+      const long double x = group_plane_distance(gv_[t], h, d);
+      *lo = std::min(*lo, x);
+      *hi = std::max(*hi, x);
     }
-    parent_[find(gsimp_[group_begin_[g]])] = find(gsimp_[group_begin_[h]]);
-    joined_[static_cast<std::size_t>(g)] = 2;
-    joined_[static_cast<std::size_t>(h)] = 1;
   }
 
   /// Step 6c: for adjacent groups f, g of which g has no extreme vertex more than tol/2 below
@@ -1408,7 +1398,10 @@ class QuickhullWorkspace {
           if (!dropped_on_d_groups(v, d)) continue;
           const LD e = below(v, f);
           if (!(e > depth)) continue;
-          if (on_its_groups(v, d, 0.99L * tl)) {
+          bool on = true;
+          for (int w = vbegin_[v]; w < vbegin_[v + 1] && on; ++w)
+            on = std::abs(below(v, incid_[static_cast<std::size_t>(w)])) <= 0.99L * tl;
+          if (on) {
             pick = v;
             depth = e;
           }
