@@ -7,6 +7,7 @@
 
 #include <random>
 #include <string>
+#include <utility>
 
 #include "graspkit/geometry/quickhull.hpp"
 #include "support/point_sets.hpp"
@@ -255,6 +256,63 @@ TEST(QuickhullVsQhullDegenerate, UnorientableToleranceBuildsGoExact) {
 TEST(QuickhullVsQhullDegenerate, FacetsWithFewerThanDimVerticesDissolve) {
   expect_noisy_cube_matches_qhull(2686, 1e-13);
   expect_noisy_cube_matches_qhull(2944, 2e-13);
+}
+
+// Bug B25 (found by the sweeps of session 18): adjacent facets that lie on one hyperplane.
+// On seed 493 (5e-14, a tolerance build) two facets on the cube face x0 = -1 held 7 and 5 of
+// its 8 corners. Every vertex of their union lay within 0.75 tol of one plane, but face points
+// 0.3-0.6 tol above it and a corner 0.75 tol below it fit no slab of 0.99 tol, which the
+// other joins require. Once no other rule applies, a group now joins an adjacent group whose
+// normal agrees within the span tolerance and whose plane holds all its vertices within tol.
+// The same join mends adjacent facets that the checker finds coplanar (depth 0, equal
+// normals): seeds 728 (1e-13) and 488, 628, 2753 (2e-13).
+TEST(QuickhullVsQhullDegenerate, AdjacentFacetsOnOneHyperplaneJoin) {
+  for (const unsigned seed : {493u, 556u, 1860u, 2716u, 2731u})
+    expect_noisy_cube_matches_qhull(seed, 5e-14);
+  expect_noisy_cube_matches_qhull(2207, 7e-14);
+  for (const unsigned seed : {728u, 1435u}) expect_noisy_cube_matches_qhull(seed, 1e-13);
+  for (const unsigned seed : {488u, 628u, 2753u}) expect_noisy_cube_matches_qhull(seed, 2e-13);
+  expect_noisy_cube_matches_qhull(744, 1e-12);
+  // A join that would leave a neighbour flat is not made: the first version joined on 5-D
+  // seeds 241 (2e-14) and 379 (5e-14), and facets of 6 and 7 cube corners spanned 3-flats.
+  expect_noisy_cube_matches_qhull(241, 2e-14, 5, 120);
+  expect_noisy_cube_matches_qhull(379, 5e-14, 5, 120);
+  // Every vertex of the joining group, dropped ones too, must lie within tol of the plane:
+  // testing only its extreme vertices joined a fragment whose face points lay 2 tol below
+  // (seed 45: the union was left coplanar with another neighbour) and, with the union in the
+  // wrong place of the incidence order, listed a vertex 2.8 tol off (seed 1193).
+  for (const unsigned seed : {45u, 1193u}) expect_noisy_cube_matches_qhull(seed, 1e-13);
+}
+
+// The float sets of the `ndf` sweep family (tests/diagnostics/hull_sweep.cpp) replayed: seed
+// `seed`, dimension `dim`, noise level `level` (0-5: 1e-5 ... 10 in float units) and with or
+// without the cube corners.
+Eigen::MatrixXd float_noisy_cube_case(unsigned seed, int dim, int level, bool corners) {
+  std::mt19937 rng(seed);
+  const double noises[] = {1e-5, 1e-4, 1e-3, 1e-2, 1e-1, 10};
+  for (int d = 3; d <= 6; ++d)
+    for (int l = 0; l < 6; ++l)
+      for (int c = 0; c < 2; ++c) {
+        const int n = d <= 4 ? 80 : d == 5 ? 120 : 160;
+        Eigen::MatrixXd p = cube_with_noisy_faces(d, n, rng, noises[l], c != 0);
+        if (d == dim && l == level && (c != 0) == corners) return p;
+      }
+  return {};
+}
+
+// Bug B25 in float: on the `ndf` family at noise 1e-4 (about 5 tol), adjacent facets on one
+// hyperplane whose normals differ by 6e-6, more than span_tol (at most 1e-6) but within the
+// checker's 64 float eps. The join's normal test now takes the wider of the two; this fixed
+// 13 of the family's 18 failures (seeds 0-63).
+TEST(QuickhullVsQhullDegenerate, FloatFacetsOnOneHyperplaneJoin) {
+  HullCompareOptions o = float_compare_options();
+  o.volume_tolerance = 1e-4;
+  const std::pair<unsigned, int> cases[] = {{0, 6}, {11, 6}, {12, 5}, {19, 6}};
+  for (const auto& [seed, dim] : cases)
+    expect_matches_qhull<float, kDyn>(
+        float_noisy_cube_case(seed, dim, 1, true),
+        std::to_string(dim) + "-D float noisy cube seed " + std::to_string(seed), o,
+        /*check_ridges=*/false);
 }
 
 // Bug B16 (found by a sweep in session 16): the same family with noise 1e-13 (~3 tol) and

@@ -524,37 +524,7 @@ class QuickhullWorkspace {
     bool any_redundant = false;  // step 5 dropped a vertex
     bool noisy = false;          // step 5's first pass dropped a vertex on d or more facets
     for (int pass = 0;; ++pass) {
-      // 2. group ids in order of first appearance
-      group_.assign(static_cast<std::size_t>(s), -1);
-      num_groups = 0;
-      for (int a = 0; a < s; ++a) {
-        const int r = find(a);
-        if (group_[r] < 0) group_[r] = num_groups++;
-        group_[a] = group_[r];
-      }
-      // 3. simplices bucketed by group; each group's sorted vertex set (stamps, no global sort)
-      group_begin_.assign(static_cast<std::size_t>(num_groups) + 1, 0);
-      for (int a = 0; a < s; ++a) ++group_begin_[static_cast<std::size_t>(group_[a]) + 1];
-      for (int g = 0; g < num_groups; ++g) group_begin_[g + 1] += group_begin_[g];
-      gsimp_.resize(static_cast<std::size_t>(s));
-      cursor_.assign(group_begin_.begin(), group_begin_.end() - 1);
-      for (int a = 0; a < s; ++a) gsimp_[static_cast<std::size_t>(cursor_[group_[a]]++)] = a;
-      vmark_.assign(static_cast<std::size_t>(n), -1);
-      gv_.clear();
-      gvbegin_.assign(static_cast<std::size_t>(num_groups) + 1, 0);
-      for (int g = 0; g < num_groups; ++g) {
-        const std::size_t start = gv_.size();
-        for (int t = group_begin_[g]; t < group_begin_[g + 1]; ++t) {
-          const int* v = engine_.fverts(simp_[gsimp_[t]]);
-          for (int k = 0; k < d; ++k)
-            if (vmark_[v[k]] != g) {
-              vmark_[v[k]] = g;
-              gv_.push_back(v[k]);
-            }
-        }
-        std::sort(gv_.begin() + static_cast<std::ptrdiff_t>(start), gv_.end());
-        gvbegin_[g + 1] = static_cast<int>(gv_.size());
-      }
+      num_groups = bucket_groups(s, n);  // steps 2 and 3
       // 4. refit every group's plane in long double: QR null vector of the best-conditioned
       //    d-subset of the group's vertices (greedy max-volume pivoting); if some vertex of the
       //    group deviates from that plane, a least-squares fit (SVD) over all of them.
@@ -659,32 +629,12 @@ class QuickhullWorkspace {
       }
       // 5. redundant (non-extreme) vertices: fewer than d incident facets, or incident normals
       //    of rank < d. Incidences bucketed by vertex (counting sort).
-      vbegin_.assign(static_cast<std::size_t>(n) + 1, 0);
-      for (const int v : gv_) ++vbegin_[static_cast<std::size_t>(v) + 1];
-      for (int v = 0; v < n; ++v) vbegin_[v + 1] += vbegin_[v];
-      incid_.resize(gv_.size());
-      cursor_.assign(vbegin_.begin(), vbegin_.end() - 1);
-      for (int g = 0; g < num_groups; ++g)
-        for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t)
-          incid_[static_cast<std::size_t>(cursor_[gv_[t]]++)] = g;
+      bucket_incidences(n, num_groups);
       redundant_.assign(static_cast<std::size_t>(n), 0);
-      span_dropped = false;
-      any_redundant = false;
-      for (int v = 0; v < n; ++v) {
-        const int count = vbegin_[v + 1] - vbegin_[v];
-        if (count == 0) continue;
-        bool extreme = count >= d;
-        if (extreme && exact_facets) {
-          extreme = exact_vertex(v, vbegin_[v], vbegin_[v + 1]);
-        } else if (extreme && d >= 4) {
-          extreme = normals_span(vbegin_[v], vbegin_[v + 1], d, span_tol);
-          span_dropped = span_dropped || !extreme;
-        }
-        if (!extreme) {
-          any_redundant = true;
+      for (int v = 0; v < n; ++v)
+        if (vbegin_[v + 1] > vbegin_[v] && !extreme_vertex(v, d, exact_facets, span_tol))
           redundant_[static_cast<std::size_t>(v)] = 1;
-        }
-      }
+      dropped_kinds(n, d, exact_facets, &span_dropped, &any_redundant);
       // 6. repair: a group that is flat, or keeps fewer than d extreme vertices, is a fragment
       //    of a true facet that the coplanar-neighbour merge could not reach (a fold of the
       //    triangulation, or a piece cut off by slivers). It joins a group incident to its
@@ -757,6 +707,16 @@ class QuickhullWorkspace {
               std::max<unsigned char>(joined_[static_cast<std::size_t>(target)], 1);
           merged = true;
         }
+      }
+      // Adjacent groups on one hyperplane (bug B25) join once no other rule applies, each
+      // round with a local update of steps 2-5 instead of another pass (the prototype that
+      // redid the pass cost up to 14 % on noisy 5-D hulls, docs/known_hull_bugs.md).
+      if (!merged && seeded && d >= 4 && (exact || noisy)) {
+        int round = 0;
+        while (round < kMaxHyperplaneRounds &&
+               join_on_one_hyperplane(&num_groups, s, n, d, tol, span_tol, &span_dropped,
+                                      &any_redundant))
+          ++round;
       }
       if (!merged) break;
     }  // pass
@@ -838,6 +798,78 @@ class QuickhullWorkspace {
     unoriented_ = !(vol >= 0);
     if (unoriented_) vol = facet_cone_volume(num_groups, d, c, tol, seeded, exact, options);
     hull_.volume_ = static_cast<Scalar>(vol);
+  }
+
+  /// Steps 2 and 3: group ids (the union-find classes of the simplices) in order of first
+  /// appearance; the simplices bucketed by group (group_begin_, gsimp_); each group's sorted
+  /// vertex set (gvbegin_, gv_; stamps, no global sort). Returns the number of groups.
+  int bucket_groups(int s, int n) {
+    const int d = engine_.dim();  // (a constant for a fixed Dim: the vertex loop unrolls)
+    group_.assign(static_cast<std::size_t>(s), -1);
+    int num_groups = 0;
+    for (int a = 0; a < s; ++a) {
+      const int r = find(a);
+      if (group_[r] < 0) group_[r] = num_groups++;
+      group_[a] = group_[r];
+    }
+    group_begin_.assign(static_cast<std::size_t>(num_groups) + 1, 0);
+    for (int a = 0; a < s; ++a) ++group_begin_[static_cast<std::size_t>(group_[a]) + 1];
+    for (int g = 0; g < num_groups; ++g) group_begin_[g + 1] += group_begin_[g];
+    gsimp_.resize(static_cast<std::size_t>(s));
+    cursor_.assign(group_begin_.begin(), group_begin_.end() - 1);
+    for (int a = 0; a < s; ++a) gsimp_[static_cast<std::size_t>(cursor_[group_[a]]++)] = a;
+    vmark_.assign(static_cast<std::size_t>(n), -1);
+    gv_.clear();
+    gvbegin_.assign(static_cast<std::size_t>(num_groups) + 1, 0);
+    for (int g = 0; g < num_groups; ++g) {
+      const std::size_t start = gv_.size();
+      for (int t = group_begin_[g]; t < group_begin_[g + 1]; ++t) {
+        const int* v = engine_.fverts(simp_[gsimp_[t]]);
+        for (int k = 0; k < d; ++k)
+          if (vmark_[v[k]] != g) {
+            vmark_[v[k]] = g;
+            gv_.push_back(v[k]);
+          }
+      }
+      std::sort(gv_.begin() + static_cast<std::ptrdiff_t>(start), gv_.end());
+      gvbegin_[g + 1] = static_cast<int>(gv_.size());
+    }
+    return num_groups;
+  }
+
+  /// Step 5: each vertex's incident groups (vbegin_, incid_; counting sort).
+  void bucket_incidences(int n, int num_groups) {
+    vbegin_.assign(static_cast<std::size_t>(n) + 1, 0);
+    for (const int v : gv_) ++vbegin_[static_cast<std::size_t>(v) + 1];
+    for (int v = 0; v < n; ++v) vbegin_[v + 1] += vbegin_[v];
+    incid_.resize(gv_.size());
+    cursor_.assign(vbegin_.begin(), vbegin_.end() - 1);
+    for (int g = 0; g < num_groups; ++g)
+      for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t)
+        incid_[static_cast<std::size_t>(cursor_[gv_[t]]++)] = g;
+  }
+
+  /// Step 5: whether vertex v (on at least one group) is extreme: it lies on d or more
+  /// groups whose normals span R^d (within span_tol, d >= 4), or is a vertex of the exact
+  /// facets it lies on.
+  bool extreme_vertex(int v, int d, bool exact_facets, Real span_tol) {
+    if (vbegin_[v + 1] - vbegin_[v] < d) return false;
+    if (exact_facets) return exact_vertex(v, vbegin_[v], vbegin_[v + 1]);
+    return d < 4 || normals_span(vbegin_[v], vbegin_[v + 1], d, span_tol);
+  }
+
+  /// Step 5: whether a vertex was dropped (*any_redundant) and whether one on d or more groups
+  /// was (*span_dropped: its incident normals span R^d only within span_tol; never for exact
+  /// facets).
+  void dropped_kinds(int n, int d, bool exact_facets, bool* span_dropped,
+                     bool* any_redundant) const {
+    *span_dropped = false;
+    *any_redundant = false;
+    for (int v = 0; v < n; ++v)
+      if (redundant_[v]) {
+        *any_redundant = true;
+        if (!exact_facets && vbegin_[v + 1] - vbegin_[v] >= d) *span_dropped = true;
+      }
   }
 
   /// Step 1 by pairs: unions (smaller root wins) every two adjacent simplices, each pair once,
@@ -1355,6 +1387,209 @@ class QuickhullWorkspace {
     parent_[find(gsimp_[group_begin_[g]])] = find(gsimp_[group_begin_[best]]);
     joined_[static_cast<std::size_t>(g)] = 2;
     joined_[static_cast<std::size_t>(best)] = 1;
+    return true;
+  }
+
+  /// Rounds of join_on_one_hyperplane() at most (a join is deferred to the next round when a
+  /// group it changes is changed by an earlier join of the round).
+  static constexpr int kMaxHyperplaneRounds = 4;
+
+  /// Step 6, after the other rules (bug B25): a group g joins an adjacent group h that lies on
+  /// the same hyperplane, that is when their unit normals differ by at most span_tol (or by
+  /// 64 eps of Scalar, the checker's rule, if that is wider) and h's plane holds every vertex
+  /// of g, extreme or dropped, within tol on either side. Of such neighbours the one whose
+  /// plane is nearest to g's vertices wins, and the join must keep every group a facet and
+  /// list no vertex more than tol off its plane (join_keeps_facets()). The union keeps h's
+  /// plane, which holds every input point. A join changes no group's plane and only the
+  /// incident groups of the union's vertices, so the grouping (steps 2-3) is rebuilt, the
+  /// planes are carried over, and step 5 is redone for the union's vertices only; two joins
+  /// of one round change disjoint sets of groups. True if a group joined. O(s d) for the scan
+  /// of the ridges, plus O(vertices · incidences · d²) per candidate pair.
+  bool join_on_one_hyperplane(int* num_groups, int s, int n, int d, Real tol, Real span_tol,
+                              bool* span_dropped, bool* any_redundant) {
+    using LD = long double;
+    // (normals agree within span_tol, or within 64 eps of Scalar where that is wider: float
+    // normals are rounded to ~1e-7, while span_tol is at most 1e-6)
+    const LD agree = std::max(static_cast<LD>(span_tol),
+                              64 * static_cast<LD>(std::numeric_limits<Scalar>::epsilon()));
+    const LD span2 = agree * agree;
+    // candidate pairs: adjacent groups whose normals agree, both ways, from one scan of the
+    // simplices' ridges (rare; cheaper than each group's walk over its neighbours)
+    hyper_pairs_.clear();
+    for (int a = 0; a < s; ++a) {
+      const int g = group_[a];
+      if (gflat_[static_cast<std::size_t>(g)]) continue;
+      const int* nb = engine_.fnbrs(simp_[a]);
+      const LD* ng = gnormal_.data() + static_cast<std::size_t>(g) * d;
+      for (int k = 0; k < d; ++k) {
+        const int h = group_[loc_[nb[k]]];
+        if (h <= g || gflat_[static_cast<std::size_t>(h)]) continue;
+        const LD* nh = gnormal_.data() + static_cast<std::size_t>(h) * d;
+        LD dn = 0;
+        int i = 0;
+        for (; i < d && dn <= span2; ++i) dn += (ng[i] - nh[i]) * (ng[i] - nh[i]);
+        if (i < d || !(dn <= span2)) continue;
+        hyper_pairs_.emplace_back(g, h);
+        hyper_pairs_.emplace_back(h, g);
+      }
+    }
+    if (hyper_pairs_.empty()) return false;
+    std::sort(hyper_pairs_.begin(), hyper_pairs_.end());
+    hyper_pairs_.erase(std::unique(hyper_pairs_.begin(), hyper_pairs_.end()), hyper_pairs_.end());
+    joined_.assign(static_cast<std::size_t>(*num_groups), 0);
+    const unsigned changed = next_group_stamp();  // the groups this round's joins change
+    touched_groups_.clear();
+    bool any = false;
+    for (std::size_t j = 0; j < hyper_pairs_.size();) {
+      const int g = hyper_pairs_[j].first;
+      const std::size_t first = j;
+      while (j < hyper_pairs_.size() && hyper_pairs_[j].first == g) ++j;
+      if (cannot_join(g)) continue;
+      int best = -1;
+      LD best_dev = static_cast<LD>(tol);
+      for (std::size_t q = first; q < j; ++q) {
+        const int h = hyper_pairs_[q].second;
+        if (cannot_join(h)) continue;
+        LD dev = 0;
+        for (int t = gvbegin_[g]; t < gvbegin_[g + 1] && dev <= best_dev; ++t)
+          dev = std::max(dev, std::abs(group_plane_distance(gv_[t], h, d)));
+        if (dev <= best_dev && (best < 0 || dev < best_dev)) {
+          best = h;
+          best_dev = dev;
+        }
+      }
+      if (best < 0 || !join_keeps_facets(g, best, d, tol, span_tol)) continue;
+      // the groups on the union's vertices: none may have been changed by this round's joins
+      bool clash = false;
+      for (const int v : union_)
+        for (int w = vbegin_[v]; w < vbegin_[v + 1] && !clash; ++w)
+          clash = nmark_[static_cast<std::size_t>(incid_[static_cast<std::size_t>(w)])] == changed;
+      if (clash) continue;
+      for (const int v : union_)
+        for (int w = vbegin_[v]; w < vbegin_[v + 1]; ++w)
+          nmark_[static_cast<std::size_t>(incid_[static_cast<std::size_t>(w)])] = changed;
+      for (const int v : off_marks_) off_plane_[static_cast<std::size_t>(v)] = 1;
+      // (a seeded group's root is the seed whose plane the group takes: best's)
+      parent_[find(gsimp_[group_begin_[g]])] = find(gsimp_[group_begin_[best]]);
+      joined_[static_cast<std::size_t>(g)] = 2;
+      joined_[static_cast<std::size_t>(best)] = 1;
+      any = true;
+    }
+    if (!any) return false;
+    // steps 2-3 again; each group's plane is its root's, as step 4 would take it
+    prev_group_.swap(group_);
+    prev_normal_.swap(gnormal_);
+    prev_offset_.swap(goffset_);
+    prev_flat_.swap(gflat_);
+    *num_groups = bucket_groups(s, n);
+    gnormal_.resize(static_cast<std::size_t>(*num_groups) * d);
+    goffset_.resize(static_cast<std::size_t>(*num_groups));
+    gflat_.resize(static_cast<std::size_t>(*num_groups));
+    for (int g = 0; g < *num_groups; ++g) {
+      const int old = prev_group_[find(gsimp_[group_begin_[g]])];
+      for (int i = 0; i < d; ++i)
+        gnormal_[static_cast<std::size_t>(g) * d + i] =
+            prev_normal_[static_cast<std::size_t>(old) * d + i];
+      goffset_[static_cast<std::size_t>(g)] = prev_offset_[static_cast<std::size_t>(old)];
+      gflat_[static_cast<std::size_t>(g)] = prev_flat_[static_cast<std::size_t>(old)];
+      if (joined_[static_cast<std::size_t>(old)] == 1) touched_groups_.push_back(g);
+    }
+    // step 5 for the vertices of the unions (every other vertex keeps its incident groups,
+    // in the same order, and their planes)
+    bucket_incidences(n, *num_groups);
+    for (const int g : touched_groups_)
+      for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) {
+        const int v = gv_[t];
+        redundant_[static_cast<std::size_t>(v)] = extreme_vertex(v, d, false, span_tol) ? 0 : 1;
+      }
+    dropped_kinds(n, d, false, span_dropped, any_redundant);
+    return true;
+  }
+
+  /// join_on_one_hyperplane(): whether joining group g into h (h's plane kept) keeps every
+  /// group that is a facet a facet. A vertex of the union loses g from its incident groups (h
+  /// stands for the union, in the place of the first of the two), so a shared vertex lies on one
+  /// group fewer: it may be dropped (step 5) or no longer be restorable (6b). A vertex more
+  /// than tol off h's plane (a dropped vertex of a merge_degenerate() group) must not be
+  /// extreme after the join; if it would be restorable it goes to off_marks_ (off_plane_ once
+  /// g joins) and is not. A group is taken
+  /// as a facet when its extreme vertices number d or more and span a (d-1)-flat (or are all
+  /// of its vertices), or when they do with its restorable vertices (6b). The union must be
+  /// one after the join, and every other group on a vertex that loses either status must stay
+  /// one if it was. Leaves the union's vertices, sorted, in union_. O((|g| + |h|) ·
+  /// incidences · d²).
+  bool join_keeps_facets(int g, int h, int d, Real tol, Real span_tol) {
+    union_.clear();
+    const int* a = gv_.data() + gvbegin_[g];
+    const int* ae = gv_.data() + gvbegin_[g + 1];
+    const int* b = gv_.data() + gvbegin_[h];
+    const int* be = gv_.data() + gvbegin_[h + 1];
+    while (a != ae || b != be) {  // (both lists are sorted)
+      if (b == be || (a != ae && *a < *b)) {
+        union_.push_back(*a++);
+      } else {
+        if (a != ae && *a == *b) ++a;
+        union_.push_back(*b++);
+      }
+    }
+    const std::size_t n = static_cast<std::size_t>(engine_.num_points());
+    if (vstatus_.size() < n) vstatus_.resize(n);
+    const auto status = [&](int v) {  // bit 0: extreme, bit 1: extreme or restorable
+      return redundant_[v] ? (dropped_on_d_groups(v, d) ? 2 : 0) : 3;
+    };
+    lost_.clear();
+    off_marks_.clear();
+    for (const int v : union_) {
+      // (the incident groups are sorted by id; the union takes the place of the first of g
+      // and h, as bucket_groups() numbers it, so step 5's Gram–Schmidt sees the same order)
+      scratch_groups_.clear();
+      const int first = std::min(g, h);
+      bool placed = false;
+      for (int w = vbegin_[v]; w < vbegin_[v + 1]; ++w) {
+        const int x = incid_[static_cast<std::size_t>(w)];
+        if (!placed && x >= first) {
+          scratch_groups_.push_back(h);
+          placed = true;
+        }
+        if (x != g && x != h) scratch_groups_.push_back(x);
+      }
+      const int m = static_cast<int>(scratch_groups_.size());
+      const bool extreme = m >= d && group_normals_span(scratch_groups_.data(), m, d, span_tol);
+      bool restorable = m >= d && !off_plane_[static_cast<std::size_t>(v)];
+      // a vertex more than tol off h's plane (one of g's dropped ones) cannot be listed
+      if (m >= d && !(std::abs(group_plane_distance(v, h, d)) <= tol)) {
+        if (extreme) return false;
+        if (restorable) off_marks_.push_back(v);
+        restorable = false;
+      }
+      const int after = extreme ? 3 : restorable ? 2 : 0;
+      vstatus_[static_cast<std::size_t>(v)] = static_cast<unsigned char>(after);
+      if ((status(v) & ~after) != 0) lost_.push_back(v);
+    }
+    const unsigned stamp = stamp_points(union_.data(), union_.data() + union_.size());
+    const auto is_facet = [&](const int* first, const int* last, bool after) {
+      for (int bit = 1; bit <= 2; ++bit) {
+        span_idx_.clear();
+        for (const int* t = first; t != last; ++t) {
+          const bool changes = after && pmark_[static_cast<std::size_t>(*t)] == stamp;
+          const int st = changes ? vstatus_[static_cast<std::size_t>(*t)] : status(*t);
+          if (st & bit) span_idx_.push_back(*t);
+        }
+        const int m = static_cast<int>(span_idx_.size());
+        if (m >= d && (m == last - first || points_span(span_idx_.data(), m, d - 1, tol)))
+          return true;
+      }
+      return false;
+    };
+    if (!is_facet(union_.data(), union_.data() + union_.size(), true)) return false;
+    for (const int v : lost_)
+      for (int w = vbegin_[v]; w < vbegin_[v + 1]; ++w) {
+        const int f = incid_[static_cast<std::size_t>(w)];
+        if (f == g || f == h) continue;
+        const int* first = gv_.data() + gvbegin_[f];
+        const int* last = gv_.data() + gvbegin_[f + 1];
+        if (is_facet(first, last, false) && !is_facet(first, last, true)) return false;
+      }
     return true;
   }
 
@@ -2210,10 +2445,15 @@ class QuickhullWorkspace {
 
   /// True if the normals of the groups incid_[t..u) span R^d (Gram–Schmidt residual > span_tol).
   bool normals_span(int t, int u, int d, Real span_tol) const {
+    return group_normals_span(incid_.data() + t, u - t, d, span_tol);
+  }
+
+  /// True if the normals of the m groups `groups` span R^d (Gram–Schmidt residual > span_tol).
+  bool group_normals_span(const int* groups, int m, int d, Real span_tol) const {
     Real q[detail::kHullMaxDim * detail::kHullMaxDim];
     int r = 0;
-    for (int w = t; w < u && r < d; ++w) {
-      const int g = incid_[static_cast<std::size_t>(w)];
+    for (int w = 0; w < m && r < d; ++w) {
+      const int g = groups[w];
       Real* e = q + r * d;
       for (int i = 0; i < d; ++i)
         e[i] = static_cast<Real>(gnormal_[static_cast<std::size_t>(g) * d + i]);
@@ -2297,9 +2537,19 @@ class QuickhullWorkspace {
   unsigned stamp_ = 0;
   std::vector<unsigned> pmark_;  // stamp_points(): per point, the stamp of its last marking
   unsigned pstamp_ = 0;
-  std::vector<int> over_;                 // merge_overlapping: a group's overlapping neighbours
-  std::vector<int> only_g_, only_h_;      // merge_overlapping: extreme vertices of one group only
-  std::vector<unsigned char> joined_;     // step 6: per group, 1 grew, 2 plane changed this pass
+  std::vector<int> over_;              // merge_overlapping: a group's overlapping neighbours
+  std::vector<int> only_g_, only_h_;   // merge_overlapping: extreme vertices of one group only
+  std::vector<unsigned char> joined_;  // step 6: per group, 1 grew, 2 plane changed this pass
+  // join_on_one_hyperplane: per simplex its group, per group its plane, before the joins;
+  // the joined groups, then the groups of vertices the joins dropped
+  std::vector<int> prev_group_, touched_groups_;
+  std::vector<std::pair<int, int>> hyper_pairs_;  // its candidate pairs of groups
+  // join_keeps_facets: the vertices a join would drop, a vertex's groups, the union's vertices
+  // and the dropped vertices of g more than tol off h's plane (off_plane_ once g joins)
+  std::vector<int> lost_, scratch_groups_, union_, off_marks_;
+  std::vector<unsigned char> vstatus_;  // join_keeps_facets: per vertex of the union, after
+  std::vector<long double> prev_normal_, prev_offset_;
+  std::vector<unsigned char> prev_flat_;
   std::vector<unsigned char> fit_;        // per root simplex: its group takes fitn_/fito_
   std::vector<long double> fitn_, fito_;  // merge_overlapping: fitted plane per root
   std::vector<Real> sdet_;                // oriented_volume: signed cone of each simplex
