@@ -305,8 +305,7 @@ Eigen::MatrixXd float_noisy_cube_case(unsigned seed, int dim, int level, bool co
 // checker's 64 float eps. The join's normal test now takes the wider of the two; this fixed
 // 13 of the family's 18 failures (seeds 0-63).
 TEST(QuickhullVsQhullDegenerate, FloatFacetsOnOneHyperplaneJoin) {
-  HullCompareOptions o = float_compare_options();
-  o.volume_tolerance = 1e-4;
+  const HullCompareOptions o = float_compare_options();
   const std::pair<unsigned, int> cases[] = {{0, 6}, {11, 6}, {12, 5}, {19, 6}};
   for (const auto& [seed, dim] : cases)
     expect_matches_qhull<float, kDyn>(

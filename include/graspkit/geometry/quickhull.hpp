@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <limits>
 #include <memory>
 #include <type_traits>
@@ -1414,16 +1415,16 @@ class QuickhullWorkspace {
                               64 * static_cast<LD>(std::numeric_limits<Scalar>::epsilon()));
     const LD span2 = agree * agree;
     // candidate pairs: adjacent groups whose normals agree, both ways, from one scan of the
-    // simplices' ridges (rare; cheaper than each group's walk over its neighbours)
+    // simplices' ridges (rare; cheaper than each group's walk over its neighbours). (Only
+    // seeded builds get here, and step 4 marks no seeded group flat: gflat_ is all 0.)
     hyper_pairs_.clear();
     for (int a = 0; a < s; ++a) {
       const int g = group_[a];
-      if (gflat_[static_cast<std::size_t>(g)]) continue;
       const int* nb = engine_.fnbrs(simp_[a]);
       const LD* ng = gnormal_.data() + static_cast<std::size_t>(g) * d;
       for (int k = 0; k < d; ++k) {
         const int h = group_[loc_[nb[k]]];
-        if (h <= g || gflat_[static_cast<std::size_t>(h)]) continue;
+        if (h <= g) continue;
         const LD* nh = gnormal_.data() + static_cast<std::size_t>(h) * d;
         LD dn = 0;
         int i = 0;
@@ -1438,7 +1439,6 @@ class QuickhullWorkspace {
     hyper_pairs_.erase(std::unique(hyper_pairs_.begin(), hyper_pairs_.end()), hyper_pairs_.end());
     joined_.assign(static_cast<std::size_t>(*num_groups), 0);
     const unsigned changed = next_group_stamp();  // the groups this round's joins change
-    touched_groups_.clear();
     bool any = false;
     for (std::size_t j = 0; j < hyper_pairs_.size();) {
       const int g = hyper_pairs_[j].first;
@@ -1480,18 +1480,17 @@ class QuickhullWorkspace {
     prev_group_.swap(group_);
     prev_normal_.swap(gnormal_);
     prev_offset_.swap(goffset_);
-    prev_flat_.swap(gflat_);
     *num_groups = bucket_groups(s, n);
     gnormal_.resize(static_cast<std::size_t>(*num_groups) * d);
     goffset_.resize(static_cast<std::size_t>(*num_groups));
-    gflat_.resize(static_cast<std::size_t>(*num_groups));
+    gflat_.assign(static_cast<std::size_t>(*num_groups), 0);  // (seeded: none is flat)
+    touched_groups_.clear();
     for (int g = 0; g < *num_groups; ++g) {
       const int old = prev_group_[find(gsimp_[group_begin_[g]])];
       for (int i = 0; i < d; ++i)
         gnormal_[static_cast<std::size_t>(g) * d + i] =
             prev_normal_[static_cast<std::size_t>(old) * d + i];
       goffset_[static_cast<std::size_t>(g)] = prev_offset_[static_cast<std::size_t>(old)];
-      gflat_[static_cast<std::size_t>(g)] = prev_flat_[static_cast<std::size_t>(old)];
       if (joined_[static_cast<std::size_t>(old)] == 1) touched_groups_.push_back(g);
     }
     // step 5 for the vertices of the unions (every other vertex keeps its incident groups,
@@ -1519,19 +1518,10 @@ class QuickhullWorkspace {
   /// one if it was. Leaves the union's vertices, sorted, in union_. O((|g| + |h|) ·
   /// incidences · d²).
   bool join_keeps_facets(int g, int h, int d, Real tol, Real span_tol) {
-    union_.clear();
-    const int* a = gv_.data() + gvbegin_[g];
-    const int* ae = gv_.data() + gvbegin_[g + 1];
-    const int* b = gv_.data() + gvbegin_[h];
-    const int* be = gv_.data() + gvbegin_[h + 1];
-    while (a != ae || b != be) {  // (both lists are sorted)
-      if (b == be || (a != ae && *a < *b)) {
-        union_.push_back(*a++);
-      } else {
-        if (a != ae && *a == *b) ++a;
-        union_.push_back(*b++);
-      }
-    }
+    union_.clear();  // (both vertex lists are sorted)
+    std::set_union(gv_.begin() + gvbegin_[g], gv_.begin() + gvbegin_[g + 1],
+                   gv_.begin() + gvbegin_[h], gv_.begin() + gvbegin_[h + 1],
+                   std::back_inserter(union_));
     const std::size_t n = static_cast<std::size_t>(engine_.num_points());
     if (vstatus_.size() < n) vstatus_.resize(n);
     const auto status = [&](int v) {  // bit 0: extreme, bit 1: extreme or restorable
@@ -1543,11 +1533,11 @@ class QuickhullWorkspace {
       // (the incident groups are sorted by id; the union takes the place of the first of g
       // and h, as bucket_groups() numbers it, so step 5's Gram–Schmidt sees the same order)
       scratch_groups_.clear();
-      const int first = std::min(g, h);
+      const int union_slot = std::min(g, h);
       bool placed = false;
       for (int w = vbegin_[v]; w < vbegin_[v + 1]; ++w) {
         const int x = incid_[static_cast<std::size_t>(w)];
-        if (!placed && x >= first) {
+        if (!placed && x >= union_slot) {
           scratch_groups_.push_back(h);
           placed = true;
         }
@@ -2541,15 +2531,15 @@ class QuickhullWorkspace {
   std::vector<int> only_g_, only_h_;   // merge_overlapping: extreme vertices of one group only
   std::vector<unsigned char> joined_;  // step 6: per group, 1 grew, 2 plane changed this pass
   // join_on_one_hyperplane: per simplex its group, per group its plane, before the joins;
-  // the joined groups, then the groups of vertices the joins dropped
+  // the groups that took a join, after them
   std::vector<int> prev_group_, touched_groups_;
   std::vector<std::pair<int, int>> hyper_pairs_;  // its candidate pairs of groups
-  // join_keeps_facets: the vertices a join would drop, a vertex's groups, the union's vertices
-  // and the dropped vertices of g more than tol off h's plane (off_plane_ once g joins)
+  // join_keeps_facets: the vertices that would lose a status, a vertex's groups after the join,
+  // the union's vertices, and its restorable vertices more than tol off h's plane (off_plane_
+  // once g joins)
   std::vector<int> lost_, scratch_groups_, union_, off_marks_;
   std::vector<unsigned char> vstatus_;  // join_keeps_facets: per vertex of the union, after
   std::vector<long double> prev_normal_, prev_offset_;
-  std::vector<unsigned char> prev_flat_;
   std::vector<unsigned char> fit_;        // per root simplex: its group takes fitn_/fito_
   std::vector<long double> fitn_, fito_;  // merge_overlapping: fitted plane per root
   std::vector<Real> sdet_;                // oriented_volume: signed cone of each simplex
