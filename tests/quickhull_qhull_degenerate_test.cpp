@@ -314,6 +314,62 @@ TEST(QuickhullVsQhullDegenerate, FloatFacetsOnOneHyperplaneJoin) {
         /*check_ridges=*/false);
 }
 
+// The `grid` sets of the sweep family (tests/diagnostics/hull_sweep.cpp) replayed: grids of
+// 3^d points (5^d for d <= 3) under a random rotation, with Gaussian noise of deviation 0,
+// 1e-13 or 1e-11, from std::mt19937(seed).
+Eigen::MatrixXd noisy_grid_case(unsigned seed, int dim, double level) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> gauss(0, 1);
+  for (int d = 2; d <= 5; ++d) {
+    const Eigen::MatrixXd g = grid_points(d, d <= 3 ? 5 : 3);
+    for (const double noise : {0.0, 1e-13, 1e-11}) {
+      Eigen::MatrixXd p = random_rotation(d, rng) * g;
+      for (Eigen::Index j = 0; j < p.cols(); ++j)
+        for (int i = 0; i < d; ++i) p(i, j) += noise * gauss(rng);
+      if (d == dim && noise == level) return p;
+    }
+  }
+  return {};
+}
+
+// Bug B26 (found by the session-20 sweeps, fixed in session 21): rotated 4-D and 5-D grids
+// with noise 1e-13 (about 1.5 tol). Facets whose vertices lie within tol of a (d-2)-flat: a
+// sliver of the triangulation at a (d-2)-face of the grid, or a group whose dropped vertex
+// 6b restored. The greedy span test had passed them (its residuals ignore the centring);
+// step 6 now also asks the centred singular value of the checker, at tol plus the checker's
+// rounding allowance, and a seeded group that kept all its vertices is tested too. Every
+// case failed before. Without the centred test, 4-D seeds 17, 21, 22, 40, 57 and twelve 5-D
+// ones fail; without the test of groups that kept all their vertices, 4-D seeds 0, 6, 12,
+// 15, 31, 34, 55 and fourteen 5-D ones; at tol without the allowance, 4-D seed 6 and 5-D
+// seeds 7, 18, 21, 26, 53.
+TEST(QuickhullVsQhullDegenerate, SliverFacetsOfNoisyGridsJoin) {
+  const std::pair<unsigned, int> cases[] = {
+      {0, 4},  {6, 4},  {12, 4}, {15, 4}, {17, 4}, {21, 4}, {22, 4}, {31, 4}, {34, 4},
+      {40, 4}, {55, 4}, {57, 4}, {7, 5},  {15, 5}, {18, 5}, {21, 5}, {25, 5}, {26, 5},
+      {27, 5}, {33, 5}, {35, 5}, {45, 5}, {47, 5}, {53, 5}, {54, 5}, {57, 5}};
+  for (const auto& [seed, dim] : cases)
+    expect_matches_qhull<double, kDyn>(
+        noisy_grid_case(seed, dim, 1e-13),
+        std::to_string(dim) + "-D noisy grid seed " + std::to_string(seed), noisy_cube_options(),
+        /*check_ridges=*/false);
+}
+
+// A fragment joins a neighbour with merge_degenerate() only if none of its dropped vertices
+// that the neighbour's plane leaves more than tol off would be extreme after the join. On the
+// 5-D grid of seed 9 (noise 1e-13), the B26 span test let a fragment join whose dropped
+// vertex 144 then became extreme, listed 1.6 tol off the union's plane. (That grid keeps a
+// sliver facet no join can mend; the promise tested here holds on every input.)
+TEST(QuickhullVsQhullDegenerate, DegenerateMergesListNoVertexOffItsPlane) {
+  const Eigen::MatrixXd p = noisy_grid_case(9, 5, 1e-13);
+  const auto hull = quickhull<double, kDyn>(p);
+  ASSERT_EQ(hull.status(), HullStatus::kOk);
+  const double tol = checker_options_for(p, hull).tolerance;
+  for (int f = 0; f < hull.num_facets(); ++f)
+    for (const int v : hull.facet_vertices()[static_cast<std::size_t>(f)])
+      EXPECT_LE(std::abs(hull.normals().col(f).dot(p.col(v)) - hull.offsets()(f)), tol)
+          << "vertex " << v << " of facet " << f;
+}
+
 // Bug B16 (found by a sweep in session 16): the same family with noise 1e-13 (~3 tol) and
 // 3e-14 (0.85 tol). A group of simplices along a 2-face of the cube kept only the four
 // corners of that square as extreme vertices: a facet spanning a 2-flat. No neighbour's plane

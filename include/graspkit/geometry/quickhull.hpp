@@ -519,6 +519,12 @@ class QuickhullWorkspace {
     // incident normals differing by less than ~8 tol / R are indistinguishable
     const Real span_tol =
         std::min(Real(1e-6), std::max(Real(1e-13), 8 * tol / std::max(radius, tol)));
+    // A facet's vertices must span a (d-1)-flat by more than this (facet_spans): tol with
+    // the allowance a containment test at tol gives for rounding (1 % and 8 eps of Scalar at
+    // the input's scale, that of the hull checker), so that what passes as a facet here is
+    // no flatter than a point that passes as inside is outside.
+    flat_tol_ =
+        Real(1.01) * tol + 8 * static_cast<Real>(std::numeric_limits<Scalar>::epsilon()) * maxabs;
     int num_groups = 0;
     int splits = 0;
     bool span_dropped = false;   // step 5 dropped a vertex that lies on d or more facets
@@ -668,47 +674,77 @@ class QuickhullWorkspace {
       if (seeded && exact && d >= 4)
         for (int g = 0; g < num_groups; ++g)
           if (!cannot_join(g) && join_neighbour(g, d, tol, false)) merged = true;
-      for (int g = 0; g < num_groups; ++g) {
-        int extreme = 0;
-        for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) extreme += redundant_[gv_[t]] ? 0 : 1;
-        bool flat = gflat_[static_cast<std::size_t>(g)] != 0;
-        // a seeded group that lost a vertex to step 5 and whose extreme vertices lie within
-        // tol of a (d-2)-flat (a sliver whose apex is not extreme): a fragment too
-        if (!flat && seeded && extreme >= d && extreme < gvbegin_[g + 1] - gvbegin_[g]) {
-          span_idx_.clear();
-          for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t)
-            if (!redundant_[gv_[t]]) span_idx_.push_back(gv_[t]);
-          flat = !points_span(span_idx_.data(), extreme, d - 1, tol);
+      // Round 1, only once round 0 joined nothing (exact or noisy builds, d >= 4): a seeded
+      // group that kept all its vertices, all within flat_tol_ of a (d-2)-flat, is a
+      // fragment too, with nothing for 6b to restore (bug B26: slivers of the triangulation
+      // at a (d-2)-face of a grid with noise at the tolerance scale).
+      const bool sliver_round = seeded && d >= 4 && (exact || noisy);
+      // Pre-test of round 1 on a group's first simplex. Within flat_tol_ of a (d-2)-flat,
+      // its d - 1 edges from one vertex have singular values s_1 >= ... >= s_k (k = d - 1)
+      // with s_k <= sqrt(2d) flat_tol_ and s_1 <= 2R sqrt(k) (R the bounding-box radius);
+      // the |R_jj| of their QR multiply to the same product, so the least of them, the
+      // engine's height proxy, is at most (s_k s_1^(k-1))^(1/k).
+      const Real sliver_height = std::pow(
+          std::sqrt(Real(2 * d)) * flat_tol_ * std::pow(2 * radius * std::sqrt(Real(d - 1)), d - 2),
+          Real(1) / (d - 1));
+      for (int round = 0; round < 2 && !(round == 1 && (merged || !sliver_round)); ++round)
+        for (int g = 0; g < num_groups; ++g) {
+          int extreme = 0;
+          for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) extreme += redundant_[gv_[t]] ? 0 : 1;
+          const bool sliver = round == 1;
+          bool flat = gflat_[static_cast<std::size_t>(g)] != 0;
+          if (sliver) {
+            if (extreme < gvbegin_[g + 1] - gvbegin_[g]) continue;
+            // (a subset's centred spread bounds the group's from below: a group whose first
+            // simplex is higher than sliver_height, or whose greedy residuals all exceed 64
+            // flat_tol_, is no sliver; the SVD runs only for the thin ones)
+            const int first = simp_[gsimp_[group_begin_[g]]];
+            const int* sv = engine_.fverts(first);
+            const Real far = 64 * flat_tol_;
+            if (engine_.fheight(first) > sliver_height ||
+                greedy_residual(sv, d, d - 1, far) > far ||
+                (extreme > d &&
+                 greedy_residual(gv_.data() + gvbegin_[g], extreme, d - 1, far) > far) ||
+                centred_span(gv_.data() + gvbegin_[g], extreme, d))
+              continue;
+            flat = true;
+          } else if (!flat && seeded && extreme >= d && extreme < gvbegin_[g + 1] - gvbegin_[g]) {
+            // a seeded group that lost a vertex to step 5 and whose extreme vertices lie
+            // within tol of a (d-2)-flat (a sliver whose apex is not extreme): a fragment too
+            span_idx_.clear();
+            for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t)
+              if (!redundant_[gv_[t]]) span_idx_.push_back(gv_[t]);
+            flat = !facet_spans(span_idx_.data(), extreme, d, tol);
+          }
+          if (!flat && extreme >= d) continue;
+          if (split_[static_cast<std::size_t>(gsimp_[group_begin_[g]])]) continue;
+          // (a fragment that grew or moved in this pass may hold vertices the test below does
+          // not see; a target whose plane changed is not the plane it tests)
+          if (joined_[static_cast<std::size_t>(g)]) continue;
+          const int target = same_plane_group(g, d, tol);
+          // no group's plane holds the fragment: one plane for it and a neighbour (bug B16),
+          // unless step 6b will restore vertices that make it a facet
+          if (target < 0 && seeded && d >= 4 && (sliver || !restorable_span(g, d, tol)) &&
+              (join_neighbour(g, d, tol, true) || dissolve_fragment(g, d, tol) ||
+               (extreme < d && merge_degenerate(g, d, tol, span_tol)))) {
+            merged = true;
+            continue;
+          }
+          if (target < 0 || joined_[static_cast<std::size_t>(target)] == 2) continue;
+          const int ra = find(gsimp_[group_begin_[g]]), rb = find(gsimp_[group_begin_[target]]);
+          if (ra != rb) {
+            // (a seeded group's root is the seed whose plane the group takes: the target's)
+            if (seeded)
+              parent_[ra] = rb;
+            else
+              parent_[std::max(ra, rb)] = std::min(ra, rb);
+            fold_[static_cast<std::size_t>(ra)] = 1;  // fragments overlap their facet
+            joined_[static_cast<std::size_t>(g)] = 2;
+            joined_[static_cast<std::size_t>(target)] =
+                std::max<unsigned char>(joined_[static_cast<std::size_t>(target)], 1);
+            merged = true;
+          }
         }
-        if (!flat && extreme >= d) continue;
-        if (split_[static_cast<std::size_t>(gsimp_[group_begin_[g]])]) continue;
-        // (a fragment that grew or moved in this pass may hold vertices the test below does
-        // not see; a target whose plane changed is not the plane it tests)
-        if (joined_[static_cast<std::size_t>(g)]) continue;
-        const int target = same_plane_group(g, d, tol);
-        // no group's plane holds the fragment: one plane for it and a neighbour (bug B16),
-        // unless step 6b will restore vertices that make it a facet
-        if (target < 0 && seeded && d >= 4 && !restorable_span(g, d, tol) &&
-            (join_neighbour(g, d, tol, true) || dissolve_fragment(g, d, tol) ||
-             (extreme < d && merge_degenerate(g, d, tol)))) {
-          merged = true;
-          continue;
-        }
-        if (target < 0 || joined_[static_cast<std::size_t>(target)] == 2) continue;
-        const int ra = find(gsimp_[group_begin_[g]]), rb = find(gsimp_[group_begin_[target]]);
-        if (ra != rb) {
-          // (a seeded group's root is the seed whose plane the group takes: the target's)
-          if (seeded)
-            parent_[ra] = rb;
-          else
-            parent_[std::max(ra, rb)] = std::min(ra, rb);
-          fold_[static_cast<std::size_t>(ra)] = 1;  // fragments overlap their facet
-          joined_[static_cast<std::size_t>(g)] = 2;
-          joined_[static_cast<std::size_t>(target)] =
-              std::max<unsigned char>(joined_[static_cast<std::size_t>(target)], 1);
-          merged = true;
-        }
-      }
       // Adjacent groups on one hyperplane (bug B25) join once no other rule applies, each
       // round with a local update of steps 2-5 instead of another pass (the prototype that
       // redid the pass cost up to 14 % on noisy 5-D hulls, docs/known_hull_bugs.md).
@@ -734,7 +770,7 @@ class QuickhullWorkspace {
       for (const int* t = gb; t != ge; ++t)
         if (!redundant_[*t]) span_idx_.push_back(*t);
       const int extreme = static_cast<int>(span_idx_.size());
-      if (extreme >= d && points_span(span_idx_.data(), extreme, d - 1, tol)) continue;
+      if (extreme >= d && facet_spans(span_idx_.data(), extreme, d, tol)) continue;
       for (const int* t = gb; t != ge; ++t)
         if (restorable(*t)) redundant_[*t] = 0;
     }
@@ -984,9 +1020,10 @@ class QuickhullWorkspace {
     return common_.empty();
   }
 
-  /// Unit normal of the least-squares plane of the m points idx (long double): the smallest
-  /// right singular vector of the centred points (Givens QR, then the SVD of R).
-  void least_squares_normal(const int* idx, int m, int d, long double* nrm) const {
+  /// The d x d upper-triangular factor R (column-major, long double) of the m points idx
+  /// centred on their mean, rows streamed in by Givens rotations: RᵀR is their scatter matrix,
+  /// and R has their singular values; r must start at zero. O(m d²).
+  void centred_factor(const int* idx, int m, int d, long double* r) const {
     using LD = long double;
     LD mean[detail::kHullMaxDim] = {};
     for (int t = 0; t < m; ++t) {
@@ -994,13 +1031,20 @@ class QuickhullWorkspace {
       for (int i = 0; i < d; ++i) mean[i] += static_cast<LD>(x[i]);
     }
     for (int i = 0; i < d; ++i) mean[i] /= static_cast<LD>(m);
-    LD r[detail::kHullMaxDim * detail::kHullMaxDim] = {};
     LD row[detail::kHullMaxDim];
     for (int t = 0; t < m; ++t) {
       const Real* x = engine_.point(idx[t]);
       for (int i = 0; i < d; ++i) row[i] = static_cast<LD>(x[i]) - mean[i];
       detail::givens_add_row(r, d, row);
     }
+  }
+
+  /// Unit normal of the least-squares plane of the m points idx (long double): the smallest
+  /// right singular vector of the centred points (centred_factor(), then the SVD of R).
+  void least_squares_normal(const int* idx, int m, int d, long double* nrm) const {
+    using LD = long double;
+    LD r[detail::kHullMaxDim * detail::kHullMaxDim] = {};
+    centred_factor(idx, m, d, r);
     detail::smallest_right_singular_vector(r, d, nrm);
     LD nn = 0;
     for (int i = 0; i < d; ++i) nn += nrm[i] * nrm[i];
@@ -1053,7 +1097,7 @@ class QuickhullWorkspace {
         // vertices of each that the other lacks
         compare_vertex_lists(g, h, &span_idx_, nullptr);
         const int m = static_cast<int>(span_idx_.size());
-        if (overlaps && m >= d && points_span(span_idx_.data(), m, d - 1, tol)) {
+        if (overlaps && m >= d && facet_spans(span_idx_.data(), m, d, tol)) {
           over_.push_back(h);
         } else if (coplanar_within(only_h_, g, d, tol / 2) ||
                    coplanar_within(only_g_, h, d, tol / 2)) {
@@ -1167,7 +1211,7 @@ class QuickhullWorkspace {
       if (!redundant_[v] || dropped_on_d_groups(v, d)) span_idx_.push_back(v);
     }
     const int m = static_cast<int>(span_idx_.size());
-    return m >= d && points_span(span_idx_.data(), m, d - 1, tol);
+    return m >= d && facet_spans(span_idx_.data(), m, d, tol);
   }
 
   /// Step 6 (bugs B16, B17): joins group g with one adjacent group h when one plane
@@ -1348,7 +1392,7 @@ class QuickhullWorkspace {
   /// few neighbours) and redundant ones (vertices a subset of a neighbour's) into a neighbour in
   /// the same spirit. True if g joined a group (both are marked in joined_). O(neighbours ·
   /// vertices · d).
-  bool merge_degenerate(int g, int d, Real tol) {
+  bool merge_degenerate(int g, int d, Real tol, Real span_tol) {
     using LD = long double;
     const LD limit = 0.99L * static_cast<LD>(tol);
     const LD* ng = gnormal_.data() + static_cast<std::size_t>(g) * d;
@@ -1372,6 +1416,15 @@ class QuickhullWorkspace {
         lo = std::min(lo, x);
         hi = std::max(hi, x);
         if (!(hi - lo <= allowed)) return;
+      }
+      // a dropped vertex that h's plane leaves more than tol off must stay dropped: not one
+      // whose incident normals, with h's for g's, would span R^d (it would be listed on the
+      // union, more than tol off its plane; found with the span test of session 21)
+      for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) {
+        const int v = gv_[t];
+        if (redundant_[v] && !(std::abs(group_plane_distance(v, h, d)) <= tol) &&
+            extreme_after_join(v, g, h, d, span_tol))
+          return;
       }
       if (best < 0 || all_hi - all_lo < best_spread) {
         best = h;
@@ -1530,21 +1583,8 @@ class QuickhullWorkspace {
     lost_.clear();
     off_marks_.clear();
     for (const int v : union_) {
-      // (the incident groups are sorted by id; the union takes the place of the first of g
-      // and h, as bucket_groups() numbers it, so step 5's Gram–Schmidt sees the same order)
-      scratch_groups_.clear();
-      const int union_slot = std::min(g, h);
-      bool placed = false;
-      for (int w = vbegin_[v]; w < vbegin_[v + 1]; ++w) {
-        const int x = incid_[static_cast<std::size_t>(w)];
-        if (!placed && x >= union_slot) {
-          scratch_groups_.push_back(h);
-          placed = true;
-        }
-        if (x != g && x != h) scratch_groups_.push_back(x);
-      }
+      const bool extreme = extreme_after_join(v, g, h, d, span_tol);
       const int m = static_cast<int>(scratch_groups_.size());
-      const bool extreme = m >= d && group_normals_span(scratch_groups_.data(), m, d, span_tol);
       bool restorable = m >= d && !off_plane_[static_cast<std::size_t>(v)];
       // a vertex more than tol off h's plane (one of g's dropped ones) cannot be listed
       if (m >= d && !(std::abs(group_plane_distance(v, h, d)) <= tol)) {
@@ -1566,8 +1606,7 @@ class QuickhullWorkspace {
           if (st & bit) span_idx_.push_back(*t);
         }
         const int m = static_cast<int>(span_idx_.size());
-        if (m >= d && (m == last - first || points_span(span_idx_.data(), m, d - 1, tol)))
-          return true;
+        if (m >= d && (m == last - first || facet_spans(span_idx_.data(), m, d, tol))) return true;
       }
       return false;
     };
@@ -1581,6 +1620,27 @@ class QuickhullWorkspace {
         if (is_facet(first, last, false) && !is_facet(first, last, true)) return false;
       }
     return true;
+  }
+
+  /// Steps 6 and 7: whether vertex v would be extreme (step 5) once g joins h: its incident
+  /// groups with the union for g and h (left in scratch_groups_) number d or more and their
+  /// normals span R^d. The incident groups are sorted by id, and the union takes the place of
+  /// the first of g and h, as bucket_groups() numbers it, so that step 5's Gram–Schmidt sees
+  /// the same order. O(incidences · d²).
+  bool extreme_after_join(int v, int g, int h, int d, Real span_tol) {
+    scratch_groups_.clear();
+    const int union_slot = std::min(g, h);
+    bool placed = false;
+    for (int w = vbegin_[v]; w < vbegin_[v + 1]; ++w) {
+      const int x = incid_[static_cast<std::size_t>(w)];
+      if (!placed && x >= union_slot) {
+        scratch_groups_.push_back(h);
+        placed = true;
+      }
+      if (x != g && x != h) scratch_groups_.push_back(x);
+    }
+    const int m = static_cast<int>(scratch_groups_.size());
+    return m >= d && group_normals_span(scratch_groups_.data(), m, d, span_tol);
   }
 
   /// Step 6: the slab of group h's vertices about its plane (gnormal_, goffset_), the plane
@@ -2127,12 +2187,56 @@ class QuickhullWorkspace {
     return points_span(idx, m, d - 2, tol);
   }
 
+  /// Steps 6 and 6b: whether the m points idx (a group's extreme vertices) span a
+  /// (d-1)-flat as a facet must: points_span() at tol, and centred_span() unless every greedy
+  /// residual exceeds 64 flat_tol_ (far from flat; the SVD runs only for thin groups).
+  bool facet_spans(const int* idx, int m, int d, Real tol) {
+    const Real r = greedy_residual(idx, m, d - 1, tol);
+    return r > tol && (r > 64 * flat_tol_ || centred_span(idx, m, d));
+  }
+
+  /// Whether the m points idx span a (d-1)-flat by more than flat_tol_ in the
+  /// root-mean-square sense of the hull checker: the second-smallest singular value of the
+  /// centred points exceeds flat_tol_ (the smallest is their spread across the facet's
+  /// hyperplane). The greedy test of points_span() can pass on a group that this fails:
+  /// the corners of a unit square, one lifted 1.2 tol within the hyperplane, have greedy
+  /// residuals of 1.41 and 0.71 side lengths and then of 1.2 tol, but a centred singular
+  /// value of 0.6 tol. The singular values of centred_factor()'s R (one-sided Jacobi).
+  /// O(m d² + d³).
+  bool centred_span(const int* idx, int m, int d) const {
+    using LD = long double;
+    if (m < d) return false;
+    LD r[detail::kHullMaxDim * detail::kHullMaxDim] = {};
+    centred_factor(idx, m, d, r);
+    LD sv[detail::kHullMaxDim];
+    detail::singular_values(r, d, sv);
+    // the second-smallest (singular_values() leaves them in no particular order)
+    LD least = sv[0], second = std::numeric_limits<LD>::infinity();
+    for (int i = 1; i < d; ++i) {
+      if (sv[i] < least) {
+        second = least;
+        least = sv[i];
+      } else if (sv[i] < second) {
+        second = sv[i];
+      }
+    }
+    return second > static_cast<LD>(flat_tol_);
+  }
+
   /// True if the m points idx[0..m) span a `rank`-flat by more than tol: greedy Gram-Schmidt
   /// on the edges from idx[0], each step taking the point farthest from the flat of those
   /// taken, `rank` steps, each farther than tol. O(m · d · rank).
   bool points_span(const int* idx, int m, int rank, Real tol) {
+    return greedy_residual(idx, m, rank, tol) > tol;
+  }
+
+  /// Greedy Gram-Schmidt on the edges of the m points idx from idx[0]: each of `rank` steps
+  /// takes the point farthest from the flat of those taken. Returns the least of those
+  /// distances, or the first one that is not above `stop` (then the steps end there); 0
+  /// for fewer than rank + 1 points. O(m · d · rank).
+  Real greedy_residual(const int* idx, int m, int rank, Real stop) {
     const int d = engine_.dim();
-    if (m < rank + 1) return false;
+    if (m < rank + 1) return 0;
     span_edges_.resize(static_cast<std::size_t>(m) * d);
     span_used_.assign(static_cast<std::size_t>(m), 0);
     Real* r = span_edges_.data();
@@ -2141,6 +2245,7 @@ class QuickhullWorkspace {
       const Real* x = engine_.point(idx[j]);
       for (int i = 0; i < d; ++i) r[(j - 1) * d + i] = x[i] - x0[i];
     }
+    Real least = std::numeric_limits<Real>::infinity();
     for (int step = 0; step < rank; ++step) {
       int best = -1;
       Real best_norm = 0;
@@ -2154,7 +2259,8 @@ class QuickhullWorkspace {
         }
       }
       best_norm = std::sqrt(best_norm);
-      if (!(best_norm > tol)) return false;
+      least = std::min(least, best_norm);
+      if (!(best_norm > stop)) return best_norm;
       span_used_[static_cast<std::size_t>(best)] = 1;
       const Real* q = r + best * d;
       for (int j = 0; j < m - 1; ++j) {
@@ -2165,7 +2271,7 @@ class QuickhullWorkspace {
         for (int i = 0; i < d; ++i) r[j * d + i] -= s * q[i];
       }
     }
-    return true;
+    return least;
   }
 
   /// |det[v_1 - c, ..., v_d - c]| over simplex a's vertices: d! times the volume of its cone
@@ -2509,6 +2615,7 @@ class QuickhullWorkspace {
   std::vector<unsigned char> touched_;
   std::vector<int> scratch_vertices_;  // simplicial_support_shortfall
   std::vector<Real> span_edges_;       // points_span: edge vectors
+  Real flat_tol_ = 0;                  // facet_spans: the tolerance of centred_span
   std::vector<char> span_used_;        // points_span: edges taken
   std::vector<int> span_idx_;          // step 6b: a group's extreme vertices
   std::vector<int> common_;            // exact_vertex(): points on all of a vertex's facets

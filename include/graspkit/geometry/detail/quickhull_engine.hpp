@@ -862,6 +862,9 @@ class QuickhullEngine {
   const int* fverts(int f) const { return fv_.data() + static_cast<std::ptrdiff_t>(f) * dim(); }
   const int* fnbrs(int f) const { return fnb_.data() + static_cast<std::ptrdiff_t>(f) * dim(); }
   const Real* fnormal(int f) const { return fn_.data() + static_cast<std::ptrdiff_t>(f) * dim(); }
+  /// Facet f's height proxy (d >= 4): min |R_jj| of the QR of its edge matrix (compute_plane),
+  /// or a bound from the facet it was rotated from; 0 when unknown.
+  Real fheight(int f) const { return fsig_[static_cast<std::size_t>(f)]; }
   Real foffset(int f) const { return fb_[f]; }
   Real distance(int f, const Real* x) const {
     const int d = dim();
