@@ -354,20 +354,25 @@ TEST(QuickhullVsQhullDegenerate, SliverFacetsOfNoisyGridsJoin) {
         /*check_ridges=*/false);
 }
 
-// A fragment joins a neighbour with merge_degenerate() only if none of its dropped vertices
-// that the neighbour's plane leaves more than tol off would be extreme after the join. On the
-// 5-D grid of seed 9 (noise 1e-13), the B26 span test let a fragment join whose dropped
-// vertex 144 then became extreme, listed 1.6 tol off the union's plane. (That grid keeps a
-// sliver facet no join can mend; the promise tested here holds on every input.)
-TEST(QuickhullVsQhullDegenerate, DegenerateMergesListNoVertexOffItsPlane) {
-  const Eigen::MatrixXd p = noisy_grid_case(9, 5, 1e-13);
-  const auto hull = quickhull<double, kDyn>(p);
-  ASSERT_EQ(hull.status(), HullStatus::kOk);
-  const double tol = checker_options_for(p, hull).tolerance;
-  for (int f = 0; f < hull.num_facets(); ++f)
-    for (const int v : hull.facet_vertices()[static_cast<std::size_t>(f)])
-      EXPECT_LE(std::abs(hull.normals().col(f).dot(p.col(v)) - hull.offsets()(f)), tol)
-          << "vertex " << v << " of facet " << f;
+// Every listed vertex lies within tol of its facet's plane, on grids where the B26 rules
+// first broke that promise. On 5-D seed 9, merge_degenerate() joined a fragment whose dropped
+// vertex 144 then became extreme, 1.6 tol off the union's plane; it now refuses such a
+// neighbour. On unseen seeds (64-511) a later join made such a vertex extreme: 5-D 78, 288
+// and 4-D 489, mended by keeping the vertices that merge_degenerate() leaves off a plane
+// dropped in step 5; 5-D 415 by redoing the extraction without the B26 rules when a listed
+// vertex is off its plane. (These grids keep sliver facets that no join mends.)
+TEST(QuickhullVsQhullDegenerate, ListedVerticesStayOnTheirPlanesOnNoisyGrids) {
+  const std::pair<unsigned, int> cases[] = {{9, 5}, {78, 5}, {288, 5}, {415, 5}, {489, 4}};
+  for (const auto& [seed, dim] : cases) {
+    const Eigen::MatrixXd p = noisy_grid_case(seed, dim, 1e-13);
+    const auto hull = quickhull<double, kDyn>(p);
+    ASSERT_EQ(hull.status(), HullStatus::kOk);
+    const double tol = checker_options_for(p, hull).tolerance;
+    for (int f = 0; f < hull.num_facets(); ++f)
+      for (const int v : hull.facet_vertices()[static_cast<std::size_t>(f)])
+        EXPECT_LE(std::abs(hull.normals().col(f).dot(p.col(v)) - hull.offsets()(f)), tol)
+            << dim << "-D grid seed " << seed << ": vertex " << v << " of facet " << f;
+  }
 }
 
 // Bug B16 (found by a sweep in session 16): the same family with noise 1e-13 (~3 tol) and

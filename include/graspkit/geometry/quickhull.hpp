@@ -462,7 +462,34 @@ class QuickhullWorkspace {
   static constexpr int kMaxRepairPasses = 8;
 
   /// Turns the engine's simplices into true facets.
+  /// Steps 1-8 (extract_once()). Where the tests of bug B26 (the centred span test, the
+  /// sliver round of step 6) changed a decision, every listed vertex is checked against its
+  /// facet's plane; if one lies more than tol off, the extraction is redone without them.
+  /// (On unseen grids a later join could make a vertex that such a join left off a plane
+  /// extreme; the rules before B26 never listed one, and this keeps that promise.)
   void extract(const QuickhullOptions<Scalar>& options, Real tol) {
+    sliver_rules_ = true;
+    sliver_rules_used_ = false;
+    extract_once(options, tol);
+    if (sliver_rules_used_ && !listed_vertices_on_planes(tol)) {
+      sliver_rules_ = false;
+      extract_once(options, tol);
+      sliver_rules_ = true;
+    }
+  }
+
+  /// Whether every listed vertex of every facet lies within tol of its plane (long double).
+  bool listed_vertices_on_planes(Real tol) const {
+    const int d = engine_.dim();
+    const int nf = static_cast<int>(hull_.facet_vertices_.size());
+    for (int g = 0; g < nf; ++g)
+      for (const int v : hull_.facet_vertices_[static_cast<std::size_t>(g)])
+        if (!(std::abs(group_plane_distance(v, g, d)) <= static_cast<long double>(tol)))
+          return false;
+    return true;
+  }
+
+  void extract_once(const QuickhullOptions<Scalar>& options, Real tol) {
     using LD = long double;
     const int d = engine_.dim();
     const int n = engine_.num_points();
@@ -678,7 +705,7 @@ class QuickhullWorkspace {
       // group that kept all its vertices, all within flat_tol_ of a (d-2)-flat, is a
       // fragment too, with nothing for 6b to restore (bug B26: slivers of the triangulation
       // at a (d-2)-face of a grid with noise at the tolerance scale).
-      const bool sliver_round = seeded && d >= 4 && (exact || noisy);
+      const bool sliver_round = sliver_rules_ && seeded && d >= 4 && (exact || noisy);
       // Pre-test of round 1 on a group's first simplex. Within flat_tol_ of a (d-2)-flat,
       // its d - 1 edges from one vertex have singular values s_1 >= ... >= s_k (k = d - 1)
       // with s_k <= sqrt(2d) flat_tol_ and s_1 <= 2R sqrt(k) (R the bounding-box radius);
@@ -708,6 +735,7 @@ class QuickhullWorkspace {
                 centred_span(gv_.data() + gvbegin_[g], extreme, d))
               continue;
             flat = true;
+            sliver_rules_used_ = true;
           } else if (!flat && seeded && extreme >= d && extreme < gvbegin_[g + 1] - gvbegin_[g]) {
             // a seeded group that lost a vertex to step 5 and whose extreme vertices lie
             // within tol of a (d-2)-flat (a sliver whose apex is not extreme): a fragment too
@@ -888,9 +916,10 @@ class QuickhullWorkspace {
 
   /// Step 5: whether vertex v (on at least one group) is extreme: it lies on d or more
   /// groups whose normals span R^d (within span_tol, d >= 4), or is a vertex of the exact
-  /// facets it lies on.
+  /// facets it lies on. A vertex in off_plane_ (merge_degenerate() left it more than tol off
+  /// the plane of a group it lies on) is not: listed there, it would be off its plane.
   bool extreme_vertex(int v, int d, bool exact_facets, Real span_tol) {
-    if (vbegin_[v + 1] - vbegin_[v] < d) return false;
+    if (vbegin_[v + 1] - vbegin_[v] < d || off_plane_[static_cast<std::size_t>(v)]) return false;
     if (exact_facets) return exact_vertex(v, vbegin_[v], vbegin_[v + 1]);
     return d < 4 || normals_span(vbegin_[v], vbegin_[v + 1], d, span_tol);
   }
@@ -1640,7 +1669,8 @@ class QuickhullWorkspace {
       if (x != g && x != h) scratch_groups_.push_back(x);
     }
     const int m = static_cast<int>(scratch_groups_.size());
-    return m >= d && group_normals_span(scratch_groups_.data(), m, d, span_tol);
+    return m >= d && !off_plane_[static_cast<std::size_t>(v)] &&
+           group_normals_span(scratch_groups_.data(), m, d, span_tol);
   }
 
   /// Step 6: the slab of group h's vertices about its plane (gnormal_, goffset_), the plane
@@ -2192,7 +2222,10 @@ class QuickhullWorkspace {
   /// residual exceeds 64 flat_tol_ (far from flat; the SVD runs only for thin groups).
   bool facet_spans(const int* idx, int m, int d, Real tol) {
     const Real r = greedy_residual(idx, m, d - 1, tol);
-    return r > tol && (r > 64 * flat_tol_ || centred_span(idx, m, d));
+    if (!(r > tol)) return false;
+    if (!sliver_rules_ || r > 64 * flat_tol_ || centred_span(idx, m, d)) return true;
+    sliver_rules_used_ = true;
+    return false;
   }
 
   /// Whether the m points idx span a (d-1)-flat by more than flat_tol_ in the
@@ -2616,6 +2649,8 @@ class QuickhullWorkspace {
   std::vector<int> scratch_vertices_;  // simplicial_support_shortfall
   std::vector<Real> span_edges_;       // points_span: edge vectors
   Real flat_tol_ = 0;                  // facet_spans: the tolerance of centred_span
+  bool sliver_rules_ = true;           // extract: the tests of bug B26 are on
+  bool sliver_rules_used_ = false;     // extract: and changed a decision
   std::vector<char> span_used_;        // points_span: edges taken
   std::vector<int> span_idx_;          // step 6b: a group's extreme vertices
   std::vector<int> common_;            // exact_vertex(): points on all of a vertex's facets
