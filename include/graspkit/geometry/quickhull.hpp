@@ -552,6 +552,14 @@ class QuickhullWorkspace {
     // no flatter than a point that passes as inside is outside.
     flat_tol_ =
         Real(1.01) * tol + 8 * static_cast<Real>(std::numeric_limits<Scalar>::epsilon()) * maxabs;
+    // Pre-test of step 6's sliver round on a group's first simplex. Within flat_tol_ of a
+    // (d-2)-flat, its k = d - 1 edges from one vertex have singular values s_1 >= ... >= s_k
+    // with s_k <= sqrt(2d) flat_tol_ and s_1 <= 2R sqrt(k) (R the bounding-box radius); the
+    // |R_jj| of their QR multiply to the same product, so the least of them, the engine's
+    // height proxy, is at most (s_k s_1^(k-1))^(1/k).
+    const Real sliver_height = std::pow(
+        std::sqrt(Real(2 * d)) * flat_tol_ * std::pow(2 * radius * std::sqrt(Real(d - 1)), d - 2),
+        Real(1) / (d - 1));
     int num_groups = 0;
     int splits = 0;
     bool span_dropped = false;   // step 5 dropped a vertex that lies on d or more facets
@@ -706,14 +714,6 @@ class QuickhullWorkspace {
       // fragment too, with nothing for 6b to restore (bug B26: slivers of the triangulation
       // at a (d-2)-face of a grid with noise at the tolerance scale).
       const bool sliver_round = sliver_rules_ && seeded && d >= 4 && (exact || noisy);
-      // Pre-test of round 1 on a group's first simplex. Within flat_tol_ of a (d-2)-flat,
-      // its d - 1 edges from one vertex have singular values s_1 >= ... >= s_k (k = d - 1)
-      // with s_k <= sqrt(2d) flat_tol_ and s_1 <= 2R sqrt(k) (R the bounding-box radius);
-      // the |R_jj| of their QR multiply to the same product, so the least of them, the
-      // engine's height proxy, is at most (s_k s_1^(k-1))^(1/k).
-      const Real sliver_height = std::pow(
-          std::sqrt(Real(2 * d)) * flat_tol_ * std::pow(2 * radius * std::sqrt(Real(d - 1)), d - 2),
-          Real(1) / (d - 1));
       for (int round = 0; round < 2 && !(round == 1 && (merged || !sliver_round)); ++round)
         for (int g = 0; g < num_groups; ++g) {
           int extreme = 0;
@@ -727,7 +727,7 @@ class QuickhullWorkspace {
             // flat_tol_, is no sliver; the SVD runs only for the thin ones)
             const int first = simp_[gsimp_[group_begin_[g]]];
             const int* sv = engine_.fverts(first);
-            const Real far = 64 * flat_tol_;
+            const Real far = kFarFromFlat * flat_tol_;
             if (engine_.fheight(first) > sliver_height ||
                 greedy_residual(sv, d, d - 1, far) > far ||
                 (extreme > d &&
@@ -1472,6 +1472,10 @@ class QuickhullWorkspace {
     joined_[static_cast<std::size_t>(best)] = 1;
     return true;
   }
+
+  /// Greedy residuals above this many flat_tol_ mark a group as far from flat: the SVD of
+  /// centred_span() is skipped (facet_spans(), the sliver round of step 6).
+  static constexpr Real kFarFromFlat = 64;
 
   /// Rounds of join_on_one_hyperplane() at most (a join is deferred to the next round when a
   /// group it changes is changed by an earlier join of the round).
@@ -2223,7 +2227,7 @@ class QuickhullWorkspace {
   bool facet_spans(const int* idx, int m, int d, Real tol) {
     const Real r = greedy_residual(idx, m, d - 1, tol);
     if (!(r > tol)) return false;
-    if (!sliver_rules_ || r > 64 * flat_tol_ || centred_span(idx, m, d)) return true;
+    if (!sliver_rules_ || r > kFarFromFlat * flat_tol_ || centred_span(idx, m, d)) return true;
     sliver_rules_used_ = true;
     return false;
   }
