@@ -375,6 +375,45 @@ TEST(QuickhullVsQhullDegenerate, ListedVerticesStayOnTheirPlanesOnNoisyGrids) {
   }
 }
 
+// Bug B27 (session 22): rotated 3-D grids of 5^3 points with noise 1e-13 (about 2 tol). The
+// exact triangulation keeps sliver triangles along the cube's edges: three grid points of an
+// edge whose centred singular value is below tol, with each of the three neighbours' planes
+// leaving one of them 1.0-1.5 tol off. Step 6's sliver round (B26) now runs on exact 3-D
+// builds too, and tries the same moves as in d >= 4 (here, a neighbour's fitted plane).
+// Every case failed before.
+TEST(QuickhullVsQhullDegenerate, SliverTrianglesOfNoisy3DGridsJoin) {
+  for (const unsigned seed : {56u, 108u, 208u, 245u, 264u, 299u, 397u, 449u, 460u, 483u})
+    expect_matches_qhull<double, 3>(noisy_grid_case(seed, 3, 1e-13),
+                                    "3-D noisy grid seed " + std::to_string(seed),
+                                    noisy_cube_options(), /*check_ridges=*/false);
+}
+
+// Bug B28 (session 22): an exact build's group grew under its seed's engine plane (the double
+// plane of the seed simplex), while step 4 reports a thin seed's accurate plane (B18). Here
+// the accurate plane left a vertex of the group 1.04-1.81 tol below it, listed off its facet.
+// Step 1 now grows such a seed again under the accurate plane. Rotated cube surfaces of 2000
+// points with Gaussian noise 2e-14 to 1e-13 (0.4-2 tol); each case listed a vertex off its
+// plane before.
+TEST(QuickhullVsQhullDegenerate, ListedVerticesStayOnTheirPlanesOnNoisy3DCubes) {
+  const std::pair<unsigned, double> cases[] = {{483, 2e-14},  {1440, 2e-14}, {2418, 2e-14},
+                                               {1797, 5e-14}, {2244, 5e-14}, {244, 1e-13}};
+  for (const auto& [seed, noise] : cases) {
+    std::mt19937 rng(seed);
+    const Eigen::Matrix3d r = random_rotation(3, rng);
+    const Eigen::Matrix3Xd p = r * noisy_cube_surface_points(2000, noise, rng);
+    const std::string what = "3-D noisy cube seed " + std::to_string(seed) + " noise " + sci(noise);
+    const auto hull = quickhull<double, 3>(p);
+    ASSERT_EQ(hull.status(), HullStatus::kOk) << what;
+    HullCheckOptions c = checker_options_for(p, hull);
+    for (int f = 0; f < hull.num_facets(); ++f)
+      for (const int v : hull.facet_vertices()[static_cast<std::size_t>(f)])
+        EXPECT_LE(std::abs(hull.normals().col(f).dot(p.col(v)) - hull.offsets()(f)), c.tolerance)
+            << what << ": vertex " << v << " of facet " << f;
+    c.check_ridges = false;
+    EXPECT_TRUE(check_hull_object(p, hull, c)) << what;
+  }
+}
+
 // Bug B16 (found by a sweep in session 16): the same family with noise 1e-13 (~3 tol) and
 // 3e-14 (0.85 tol). A group of simplices along a 2-face of the cube kept only the four
 // corners of that square as extreme vertices: a facet spanning a 2-flat. No neighbour's plane

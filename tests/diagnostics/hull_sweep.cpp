@@ -11,6 +11,8 @@
 //   ndf     nd in float, noise scaled by 1e8
 //   ndrot   nd under a random rotation
 //   grid    rotated grids, 3..5 values per axis, Gaussian noise 0, 1e-13, 1e-11
+//   d3      3-D: rotated grids of 4, 6, 8 values per axis and rotated cube surfaces of 300
+//           and 2000 points, with Gaussian noise 0 .. 1e-12; a rotated 16-gon prism
 //   grasp   random_grasp() streams 9000 + seed, 40 grasps each, in double, float-rounded
 //           double and float
 // Every case is held to the checker without the ridge rule (docs/quickhull.md, "Structure
@@ -114,9 +116,10 @@ void run(const Eigen::MatrixXd& in, const std::string& tag, Counts* counts) {
 
 int main(int argc, char** argv) {
   if (argc < 4) {
-    std::fprintf(stderr,
-                 "usage: %s cube|nd|ndf|ndrot|grid|grasp first_seed end_seed [dim noise points]\n",
-                 argv[0]);
+    std::fprintf(
+        stderr,
+        "usage: %s cube|nd|ndf|ndrot|grid|d3|grasp first_seed end_seed [dim noise points]\n",
+        argv[0]);
     return 2;
   }
   const std::string family = argv[1];
@@ -160,6 +163,41 @@ int main(int argc, char** argv) {
           std::snprintf(tag, sizeof tag, "grid s%d d%d noise %.0e", s, d, noise);
           run<double, Eigen::Dynamic>(p, tag, &counts);
         }
+      }
+    } else if (family == "d3") {
+      // 3-D surfaces with noise about the tolerance (exact 3-D build, docs/quickhull.md)
+      std::normal_distribution<double> gauss(0, 1);
+      const auto noisy = [&](Eigen::MatrixXd p, double noise) {
+        for (Eigen::Index j = 0; j < p.cols(); ++j)
+          for (int i = 0; i < 3; ++i) p(i, j) += noise * gauss(rng);
+        return p;
+      };
+      char tag[120];
+      for (const int k : {4, 6, 8})
+        for (const double noise : {0.0, 2e-14, 5e-14, 1e-13, 3e-13, 1e-12}) {
+          const Eigen::MatrixXd p =
+              noisy(gt::random_rotation(3, rng) * gt::grid_points(3, k), noise);
+          std::snprintf(tag, sizeof tag, "d3 s%d grid %d noise %.0e", s, k, noise);
+          run<double, 3>(p, tag, &counts);
+        }
+      for (const int n : {300, 2000})
+        for (const double noise : {1e-14, 5e-14, 1e-13, 1e-12}) {
+          const Eigen::MatrixXd p =
+              gt::random_rotation(3, rng) * gt::noisy_cube_surface_points(n, noise, rng);
+          std::snprintf(tag, sizeof tag, "d3 s%d cube %d noise %.0e", s, n, noise);
+          run<double, 3>(p, tag, &counts);
+        }
+      // a 16-gon prism: 8 points along each side edge, rings at 5 heights on the caps' rims
+      for (const double noise : {0.0, 5e-14, 1e-13}) {
+        Eigen::MatrixXd p(3, 16 * 13);
+        for (int a = 0; a < 16; ++a)
+          for (int h = 0; h < 13; ++h) {
+            const double t = 2 * gt::kPi * a / 16;
+            p.col(a * 13 + h) << std::cos(t), std::sin(t), -1.0 + 2.0 * h / 12;
+          }
+        p = noisy(gt::random_rotation(3, rng) * p, noise);
+        std::snprintf(tag, sizeof tag, "d3 s%d prism noise %.0e", s, noise);
+        run<double, 3>(p, tag, &counts);
       }
     } else if (family == "grasp") {
       std::mt19937 stream(static_cast<unsigned>(9000 + s));

@@ -565,6 +565,7 @@ class QuickhullWorkspace {
     bool span_dropped = false;   // step 5 dropped a vertex that lies on d or more facets
     bool any_redundant = false;  // step 5 dropped a vertex
     bool noisy = false;          // step 5's first pass dropped a vertex on d or more facets
+    bool regrown = false;        // step 1 was redone with accurate seed planes (xplane_)
     for (int pass = 0;; ++pass) {
       num_groups = bucket_groups(s, n);  // steps 2 and 3
       // 4. refit every group's plane in long double: QR null vector of the best-conditioned
@@ -573,11 +574,13 @@ class QuickhullWorkspace {
       gnormal_.resize(static_cast<std::size_t>(num_groups) * d);
       goffset_.resize(static_cast<std::size_t>(num_groups));
       gflat_.assign(static_cast<std::size_t>(num_groups), 0);
+      bool regrow = false;
       for (int g = 0; g < num_groups; ++g) {
         const int b0 = gvbegin_[g], b1 = gvbegin_[g + 1];
         const int m = b1 - b0;
         const int* gv = gv_.data() + b0;
         LD nrm[detail::kHullMaxDim];
+        bool accurate_seed = false;  // (an exact build's seed plane in double-double)
         // a group grown from a seed: the plane of its seed simplex, its union-find root
         const int seed = seeded ? find(gsimp_[group_begin_[g]]) : gsimp_[group_begin_[g]];
         // the seed plane of a tolerance-based group (d >= 4), kept with its offset
@@ -610,7 +613,10 @@ class QuickhullWorkspace {
             const int* sv = engine_.fverts(simp_[seed]);
             LD slo = 0, shi = 0;
             long_double_spread(sv, d, d, nrm, &slo, &shi);
-            if (shi - slo > static_cast<LD>(tol) / 64) accurate_normal_along(sv, d, ne, nrm);
+            if (shi - slo > static_cast<LD>(tol) / 64) {
+              accurate_normal_along(sv, d, ne, nrm);
+              accurate_seed = true;
+            }
           }
         } else {
           int sub[detail::kHullMaxDim] = {};
@@ -633,6 +639,24 @@ class QuickhullWorkspace {
         }
         LD lo = 0, hi = 0;
         long_double_spread(gv, m, d, nrm, &lo, &hi);
+        // An exact build's group grew under its seed's engine plane (step 1). Where the
+        // accurate plane above leaves a group vertex more than tol below it, that vertex would
+        // be listed off its facet (bug B28, rotated noisy 3-D cube surfaces): step 1 is redone
+        // once, growing such seeds under their accurate planes.
+        if (accurate_seed && seeded && pass == 0 && !regrown && hi - lo > static_cast<LD>(tol)) {
+          if (!regrow) {
+            xplane_.assign(simp_.size(), 0);
+            xnormal_.resize(simp_.size() * static_cast<std::size_t>(d));
+            xoffset_.resize(simp_.size());
+          }
+          const int* sv = engine_.fverts(simp_[seed]);
+          LD slo = 0, shi = 0;
+          long_double_spread(sv, d, d, nrm, &slo, &shi);
+          std::copy_n(nrm, d, xnormal_.data() + static_cast<std::size_t>(seed) * d);
+          xoffset_[static_cast<std::size_t>(seed)] = shi;
+          xplane_[static_cast<std::size_t>(seed)] = 1;
+          regrow = true;
+        }
         bool refit = false;
         if (!seeded && !exact_facets && m > d && hi - lo > static_cast<LD>(tol) / 4) {
           refit = true;
@@ -657,6 +681,12 @@ class QuickhullWorkspace {
         // (O(n), rare) and, if a point lies more than tol above it, split back into its
         // simplices with their engine planes (docs/quickhull.md step 6).
         if (refit && splits < 4 && !plane_contains_points(g, d, tol)) bad_.push_back(g);
+      }
+      if (regrow) {
+        group_by_seed_planes<true>(d, tol, exact);
+        regrown = true;
+        --pass;  // (still the first pass)
+        continue;
       }
       if (!bad_.empty()) {
         for (const int g : bad_)
@@ -709,27 +739,28 @@ class QuickhullWorkspace {
       if (seeded && exact && d >= 4)
         for (int g = 0; g < num_groups; ++g)
           if (!cannot_join(g) && join_neighbour(g, d, tol, false)) merged = true;
-      // Round 1, only once round 0 joined nothing (exact or noisy builds, d >= 4): a seeded
-      // group that kept all its vertices, all within flat_tol_ of a (d-2)-flat, is a
+      // Round 1, only once round 0 joined nothing (exact builds, and noisy ones in d >= 4): a
+      // seeded group that kept all its vertices, all within flat_tol_ of a (d-2)-flat, is a
       // fragment too, with nothing for 6b to restore (bug B26: slivers of the triangulation
-      // at a (d-2)-face of a grid with noise at the tolerance scale).
-      const bool sliver_round = sliver_rules_ && seeded && d >= 4 && (exact || noisy);
+      // at a (d-2)-face of a grid with noise at the tolerance scale; in 3-D, B27: sliver
+      // triangles of nearly collinear points along an edge).
+      const bool sliver_round = sliver_rules_ && seeded && (d >= 4 ? (exact || noisy) : exact);
       for (int round = 0; round < 2 && !(round == 1 && (merged || !sliver_round)); ++round)
         for (int g = 0; g < num_groups; ++g) {
+          const bool sliver = round == 1;
+          // (a subset's centred spread bounds the group's from below: a group whose first
+          // simplex is higher than sliver_height, or whose greedy residuals all exceed 64
+          // flat_tol_, is no sliver; the SVD runs only for the thin ones)
+          const int first = simp_[gsimp_[group_begin_[g]]];
+          if (sliver && engine_.fheight(first) > sliver_height) continue;
           int extreme = 0;
           for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) extreme += redundant_[gv_[t]] ? 0 : 1;
-          const bool sliver = round == 1;
           bool flat = gflat_[static_cast<std::size_t>(g)] != 0;
           if (sliver) {
             if (extreme < gvbegin_[g + 1] - gvbegin_[g]) continue;
-            // (a subset's centred spread bounds the group's from below: a group whose first
-            // simplex is higher than sliver_height, or whose greedy residuals all exceed 64
-            // flat_tol_, is no sliver; the SVD runs only for the thin ones)
-            const int first = simp_[gsimp_[group_begin_[g]]];
             const int* sv = engine_.fverts(first);
             const Real far = kFarFromFlat * flat_tol_;
-            if (engine_.fheight(first) > sliver_height ||
-                greedy_residual(sv, d, d - 1, far) > far ||
+            if (greedy_residual(sv, d, d - 1, far) > far ||
                 (extreme > d &&
                  greedy_residual(gv_.data() + gvbegin_[g], extreme, d - 1, far) > far) ||
                 centred_span(gv_.data() + gvbegin_[g], extreme, d))
@@ -751,8 +782,9 @@ class QuickhullWorkspace {
           if (joined_[static_cast<std::size_t>(g)]) continue;
           const int target = same_plane_group(g, d, tol);
           // no group's plane holds the fragment: one plane for it and a neighbour (bug B16),
-          // unless step 6b will restore vertices that make it a facet
-          if (target < 0 && seeded && d >= 4 && (sliver || !restorable_span(g, d, tol)) &&
+          // unless step 6b will restore vertices that make it a facet (in 3-D, slivers only)
+          if (target < 0 && seeded && (d >= 4 || sliver) &&
+              (sliver || !restorable_span(g, d, tol)) &&
               (join_neighbour(g, d, tol, true) || dissolve_fragment(g, d, tol) ||
                (extreme < d && merge_degenerate(g, d, tol, span_tol)))) {
             merged = true;
@@ -2070,6 +2102,9 @@ class QuickhullWorkspace {
   /// distance 0) span at most 0.99 tol (exact: while every vertex lies within 0.99 tol below
   /// it; nothing lies above); then adjacent groups merge while one's plane holds both in the
   /// same way. Afterwards no two adjacent groups can take either plane for both.
+  /// With kAccuratePlanes (step 4's redo, bug B28), an exact build's seeds marked in xplane_
+  /// grow under their accurate planes instead.
+  template <bool kAccuratePlanes = false>
   void group_by_seed_planes(int d, Real tol, bool exact) {
     const int s = static_cast<int>(simp_.size());
     const Real tau = Real(0.99) * tol;
@@ -2077,9 +2112,17 @@ class QuickhullWorkspace {
       snormal_.resize(static_cast<std::size_t>(s) * d);
       soffset_.resize(static_cast<std::size_t>(s));
     }
-    // distance of vertex x to seed a's plane (exact: the engine plane)
+    // distance of vertex x to seed a's plane (exact: the engine plane, or the plane step 4
+    // takes instead when that is off (xplane_))
     const auto dist = [&](int a, int x) {
-      if (exact) return engine_.distance(simp_[a], engine_.point(x));
+      if (exact) {
+        if constexpr (kAccuratePlanes) {
+          const std::size_t at = static_cast<std::size_t>(a);
+          if (xplane_[at])
+            return static_cast<Real>(plane_distance(x, xnormal_.data() + at * d, xoffset_[at], d));
+        }
+        return engine_.distance(simp_[a], engine_.point(x));
+      }
       const Real* nrm = snormal_.data() + static_cast<std::size_t>(a) * d;
       const Real* y = engine_.point(x);
       Real e = -soffset_[static_cast<std::size_t>(a)];
@@ -2649,6 +2692,10 @@ class QuickhullWorkspace {
   std::vector<Real> area_;               // group_by_seed_planes: size of each simplex
   std::vector<Real> glo_, ghi_;          // group_by_seed_planes: per root, its vertices' distances
   std::vector<Real> snormal_, soffset_;  // group_by_seed_planes: seed planes (d >= 4)
+  // step 4's redo of group_by_seed_planes on an exact build: seeds with xplane_ 1 grow under
+  // the accurate plane xnormal_ᵀx = xoffset_ (bug B28)
+  std::vector<unsigned char> xplane_;
+  std::vector<long double> xnormal_, xoffset_;
   std::vector<unsigned char> touched_;
   std::vector<int> scratch_vertices_;  // simplicial_support_shortfall
   std::vector<Real> span_edges_;       // points_span: edge vectors

@@ -370,6 +370,7 @@ class QuickhullEngine {
     const Real eps = std::numeric_limits<Real>::epsilon();
     fbound_[f] = cross > 0 ? 64 * eps * (2 * ext_radius_ * l2 / cross + ext_maxabs_)
                            : std::numeric_limits<Real>::infinity();
+    fsig_[f] = cross > 0 ? cross / std::sqrt(l2) : 0;  // the height over the longest edge
     // The outer normal is −fsign · (a × b) (orient3d is positive on the side a × b points
     // away from). compute_plane() oriented n by the interior point, which can be within
     // rounding of a plane on thin input; the exact sign decides instead.
@@ -862,8 +863,9 @@ class QuickhullEngine {
   const int* fverts(int f) const { return fv_.data() + static_cast<std::ptrdiff_t>(f) * dim(); }
   const int* fnbrs(int f) const { return fnb_.data() + static_cast<std::ptrdiff_t>(f) * dim(); }
   const Real* fnormal(int f) const { return fn_.data() + static_cast<std::ptrdiff_t>(f) * dim(); }
-  /// Facet f's height proxy (d >= 4): min |R_jj| of the QR of its edge matrix (compute_plane),
-  /// or a bound from the facet it was rotated from; 0 when unknown.
+  /// Facet f's height proxy: min |R_jj| of the QR of its edge matrix (compute_plane, d >= 4),
+  /// or a bound from the facet it was rotated from; the height over the longest edge of an
+  /// exact 3-D build's triangle (exact_plane); 0 when unknown.
   Real fheight(int f) const { return fsig_[static_cast<std::size_t>(f)]; }
   Real foffset(int f) const { return fb_[f]; }
   Real distance(int f, const Real* x) const {
