@@ -11,7 +11,8 @@
 //                (Quickhull, origin_query exact ε and early-exit verdict, quality API)
 //   Hull3D_*   : full 3-D hull of 10^3..10^6 points (ball, sphere, cube, and a cube surface
 //                with Gaussian noise 1e-13, nearly coplanar at the hull tolerance, bug B8 of
-//                docs/known_hull_bugs.md)
+//                docs/known_hull_bugs.md); Hull3D_Graspkit reuses a workspace,
+//                Hull3D_GraspkitOneShot calls quickhull() (a fresh one per hull)
 //   HullMesh_* : full 3-D hull of the vertices of five YCB meshes (../shared/meshes; skipped
 //                with an error message when absent)
 
@@ -257,6 +258,14 @@ void Hull3D_Graspkit(benchmark::State& state) {
   state.SetComplexityN(c.p.cols());
 }
 
+/// The free function quickhull(), as a caller with one hull to build (a mesh's stable poses)
+/// writes it: a fresh workspace per hull, so every buffer and output list is allocated.
+void Hull3D_GraspkitOneShot(benchmark::State& state) {
+  const Case3& c = case3(state);
+  time_hull(state, [&] { return graspkit::quickhull<double, 3>(c.p).num_facets(); });
+  state.SetComplexityN(c.p.cols());
+}
+
 void hull3_args(benchmark::internal::Benchmark* b) {
   for (int kind = 0; kind < 4; ++kind) {
     for (int n : {1000, 10000, 100000, 1000000}) b->Args({kind, n});
@@ -266,6 +275,7 @@ void hull3_args(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(Hull3D_Qhull)->Apply(hull3_args);
 BENCHMARK(Hull3D_Graspkit)->Apply(hull3_args);
+BENCHMARK(Hull3D_GraspkitOneShot)->Apply(hull3_args);
 
 // --- 4-D to 6-D noisy cube surfaces (bug B10's family) ----------------------------------------
 // Points on the surface of [-1, 1]^d with noise 1e-13 (~3 tol): the tolerance-based build stops

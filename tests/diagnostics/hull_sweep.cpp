@@ -17,7 +17,9 @@
 //           double and float
 // Every case is held to the checker without the ridge rule (docs/quickhull.md, "Structure
 // guarantees") and to compare_with_qhull() in its tolerant mode (distance 2 tol, volume and
-// ε to 1e-6); ridge-rule failures are only counted. Failures print the case tag and the first
+// ε to 1e-6; where only the volume differs, Qhull's triangulated `Qt` volume decides, since
+// its merged-facet volume is wrong on some of these sets); ridge-rule failures are only
+// counted. Failures print the case tag and the first
 // lines of each report. With SWEEP_DUMP=<tag> the case with that tag is written to
 // sweep_case.bin (int32 rows, cols, is_float; then the doubles, column-major).
 
@@ -26,6 +28,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <random>
 #include <string>
 
@@ -47,6 +50,7 @@ struct Counts {
   int failed = 0;        // checker (without the ridge rule) or Qhull comparison
   int ridge_only = 0;    // only the ridge rule
   int qhull_failed = 0;  // Qhull stopped with an error
+  int qhull_volume = 0;  // only Qhull's merged-facet volume differed (its Qt volume agrees)
 };
 
 std::string first_lines(const char* text, int lines) {
@@ -100,7 +104,21 @@ void run(const Eigen::MatrixXd& in, const std::string& tag, Counts* counts) {
   o.volume_tolerance = std::max(o.volume_tolerance, 1e-6);
   o.epsilon_tolerance = std::max(o.epsilon_tolerance, 1e-6);
   o.distance_tolerance = 2.0 * static_cast<double>(hull.tolerance());
-  const auto compared = gt::compare_with_qhull(pd, hull, q, o);
+  auto compared = gt::compare_with_qhull(pd, hull, q, o);
+  if (!compared && std::strstr(compared.message(), "volume differs")) {
+    // Qhull's total volume of merged facets (FA) is wrong on some of these sets: 7.911 for a
+    // rotated grid of [-1, 1]^3 with noise 2e-14, whose hull has volume 8. Its triangulated
+    // output (Qt FA) gives 8.000000000, as graspkit does; that volume decides instead.
+    gt::QhullOptions triangulated;
+    triangulated.triangulate = true;
+    const gt::QhullHull qt = gt::qhull_hull(pd, triangulated);
+    if (qt.ok()) {
+      gt::QhullHull with_qt_volume = q;
+      with_qt_volume.volume = qt.volume;
+      compared = gt::compare_with_qhull(pd, hull, with_qt_volume, o);
+      if (compared) ++counts->qhull_volume;
+    }
+  }
   if (!checked || !compared) {
     ++counts->failed;
     std::printf("%s: %d facets\n", tag.c_str(), static_cast<int>(hull.num_facets()));
@@ -214,8 +232,10 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::printf("%s seeds %d..%d: %d cases, %d failed, %d only the ridge rule, Qhull failed on %d\n",
-              family.c_str(), first, end, counts.cases, counts.failed, counts.ridge_only,
-              counts.qhull_failed);
+  std::printf(
+      "%s seeds %d..%d: %d cases, %d failed, %d only the ridge rule, Qhull failed on %d, Qhull's "
+      "merged-facet volume wrong on %d\n",
+      family.c_str(), first, end, counts.cases, counts.failed, counts.ridge_only,
+      counts.qhull_failed, counts.qhull_volume);
   return 0;
 }

@@ -856,6 +856,9 @@ class QuickhullWorkspace {
       hull_.offsets_(g) = static_cast<Scalar>(goffset_[g]);
       auto& fv = hull_.facet_vertices_[g];
       fv.clear();
+      // (one allocation per list on a first call, none when the workspace is reused)
+      const std::size_t most = static_cast<std::size_t>(gvbegin_[g + 1] - gvbegin_[g]);
+      if (fv.capacity() < most) fv.reserve(most);
       for (int t = gvbegin_[g]; t < gvbegin_[g + 1]; ++t) {
         const int v = gv_[t];
         if (!redundant_[v]) fv.push_back(v);
@@ -864,6 +867,7 @@ class QuickhullWorkspace {
     for (int g = 0; g < num_groups; ++g) {
       auto& fn = hull_.facet_neighbors_[g];
       fn.clear();
+      if (fn.capacity() < static_cast<std::size_t>(d)) fn.reserve(static_cast<std::size_t>(d));
       for (int t = group_begin_[g]; t < group_begin_[g + 1]; ++t) {
         const int* nb = engine_.fnbrs(simp_[gsimp_[t]]);
         for (int k = 0; k < d; ++k) {
