@@ -354,6 +354,17 @@ TEST(QuickhullVsQhullDegenerate, SliverFacetsOfNoisyGridsJoin) {
         /*check_ridges=*/false);
 }
 
+// Every vertex listed on a facet lies within the checker's tolerance of the facet's plane.
+template <typename Hull>
+void expect_listed_vertices_on_planes(const Eigen::MatrixXd& p, const Hull& hull,
+                                      const std::string& what) {
+  const double tol = checker_options_for(p, hull).tolerance;
+  for (int f = 0; f < hull.num_facets(); ++f)
+    for (const int v : hull.facet_vertices()[static_cast<std::size_t>(f)])
+      EXPECT_LE(std::abs(hull.normals().col(f).dot(p.col(v)) - hull.offsets()(f)), tol)
+          << what << ": vertex " << v << " of facet " << f;
+}
+
 // Every listed vertex lies within tol of its facet's plane, on grids where the B26 rules
 // first broke that promise. On 5-D seed 9, merge_degenerate() joined a fragment whose dropped
 // vertex 144 then became extreme, 1.6 tol off the union's plane; it now refuses such a
@@ -367,11 +378,8 @@ TEST(QuickhullVsQhullDegenerate, ListedVerticesStayOnTheirPlanesOnNoisyGrids) {
     const Eigen::MatrixXd p = noisy_grid_case(seed, dim, 1e-13);
     const auto hull = quickhull<double, kDyn>(p);
     ASSERT_EQ(hull.status(), HullStatus::kOk);
-    const double tol = checker_options_for(p, hull).tolerance;
-    for (int f = 0; f < hull.num_facets(); ++f)
-      for (const int v : hull.facet_vertices()[static_cast<std::size_t>(f)])
-        EXPECT_LE(std::abs(hull.normals().col(f).dot(p.col(v)) - hull.offsets()(f)), tol)
-            << dim << "-D grid seed " << seed << ": vertex " << v << " of facet " << f;
+    expect_listed_vertices_on_planes(p, hull,
+                                     std::to_string(dim) + "-D grid seed " + std::to_string(seed));
   }
 }
 
@@ -404,11 +412,8 @@ TEST(QuickhullVsQhullDegenerate, ListedVerticesStayOnTheirPlanesOnNoisy3DCubes) 
     const std::string what = "3-D noisy cube seed " + std::to_string(seed) + " noise " + sci(noise);
     const auto hull = quickhull<double, 3>(p);
     ASSERT_EQ(hull.status(), HullStatus::kOk) << what;
+    expect_listed_vertices_on_planes(p, hull, what);
     HullCheckOptions c = checker_options_for(p, hull);
-    for (int f = 0; f < hull.num_facets(); ++f)
-      for (const int v : hull.facet_vertices()[static_cast<std::size_t>(f)])
-        EXPECT_LE(std::abs(hull.normals().col(f).dot(p.col(v)) - hull.offsets()(f)), c.tolerance)
-            << what << ": vertex " << v << " of facet " << f;
     c.check_ridges = false;
     EXPECT_TRUE(check_hull_object(p, hull, c)) << what;
   }

@@ -63,6 +63,14 @@ std::string first_lines(const char* text, int lines) {
   return out;
 }
 
+/// p plus `noise` times draws of `gauss` in every coordinate (column by column).
+Eigen::MatrixXd with_noise(Eigen::MatrixXd p, double noise, std::normal_distribution<double>& gauss,
+                           std::mt19937& rng) {
+  for (Eigen::Index j = 0; j < p.cols(); ++j)
+    for (Eigen::Index i = 0; i < p.rows(); ++i) p(i, j) += noise * gauss(rng);
+  return p;
+}
+
 void dump_case(const Eigen::MatrixXd& p, bool is_float) {
   FILE* f = std::fopen("sweep_case.bin", "wb");
   if (!f) return;
@@ -174,9 +182,7 @@ int main(int argc, char** argv) {
       for (int d = 2; d <= 5; ++d) {
         const Eigen::MatrixXd g = gt::grid_points(d, d <= 3 ? 5 : 3);
         for (const double noise : {0.0, 1e-13, 1e-11}) {
-          Eigen::MatrixXd p = gt::random_rotation(d, rng) * g;
-          for (Eigen::Index j = 0; j < p.cols(); ++j)
-            for (int i = 0; i < d; ++i) p(i, j) += noise * gauss(rng);
+          const Eigen::MatrixXd p = with_noise(gt::random_rotation(d, rng) * g, noise, gauss, rng);
           char tag[120];
           std::snprintf(tag, sizeof tag, "grid s%d d%d noise %.0e", s, d, noise);
           run<double, Eigen::Dynamic>(p, tag, &counts);
@@ -185,16 +191,11 @@ int main(int argc, char** argv) {
     } else if (family == "d3") {
       // 3-D surfaces with noise about the tolerance (exact 3-D build, docs/quickhull.md)
       std::normal_distribution<double> gauss(0, 1);
-      const auto noisy = [&](Eigen::MatrixXd p, double noise) {
-        for (Eigen::Index j = 0; j < p.cols(); ++j)
-          for (int i = 0; i < 3; ++i) p(i, j) += noise * gauss(rng);
-        return p;
-      };
       char tag[120];
       for (const int k : {4, 6, 8})
         for (const double noise : {0.0, 2e-14, 5e-14, 1e-13, 3e-13, 1e-12}) {
           const Eigen::MatrixXd p =
-              noisy(gt::random_rotation(3, rng) * gt::grid_points(3, k), noise);
+              with_noise(gt::random_rotation(3, rng) * gt::grid_points(3, k), noise, gauss, rng);
           std::snprintf(tag, sizeof tag, "d3 s%d grid %d noise %.0e", s, k, noise);
           run<double, 3>(p, tag, &counts);
         }
@@ -205,7 +206,7 @@ int main(int argc, char** argv) {
           std::snprintf(tag, sizeof tag, "d3 s%d cube %d noise %.0e", s, n, noise);
           run<double, 3>(p, tag, &counts);
         }
-      // a 16-gon prism: 8 points along each side edge, rings at 5 heights on the caps' rims
+      // a 16-gon prism: 13 points along each of its 16 side edges
       for (const double noise : {0.0, 5e-14, 1e-13}) {
         Eigen::MatrixXd p(3, 16 * 13);
         for (int a = 0; a < 16; ++a)
@@ -213,7 +214,7 @@ int main(int argc, char** argv) {
             const double t = 2 * gt::kPi * a / 16;
             p.col(a * 13 + h) << std::cos(t), std::sin(t), -1.0 + 2.0 * h / 12;
           }
-        p = noisy(gt::random_rotation(3, rng) * p, noise);
+        p = with_noise(gt::random_rotation(3, rng) * p, noise, gauss, rng);
         std::snprintf(tag, sizeof tag, "d3 s%d prism noise %.0e", s, noise);
         run<double, 3>(p, tag, &counts);
       }

@@ -744,7 +744,7 @@ class QuickhullWorkspace {
       // fragment too, with nothing for 6b to restore (bug B26: slivers of the triangulation
       // at a (d-2)-face of a grid with noise at the tolerance scale; in 3-D, B27: sliver
       // triangles of nearly collinear points along an edge).
-      const bool sliver_round = sliver_rules_ && seeded && (d >= 4 ? (exact || noisy) : exact);
+      const bool sliver_round = sliver_rules_ && seeded && (exact || (d >= 4 && noisy));
       for (int round = 0; round < 2 && !(round == 1 && (merged || !sliver_round)); ++round)
         for (int g = 0; g < num_groups; ++g) {
           const bool sliver = round == 1;
