@@ -111,6 +111,11 @@ if(GRASPKIT_BUILD_DIAGNOSTICS)
   target_link_libraries(hull_sweep PRIVATE graspkit::graspkit graspkit_test_support GTest::gtest
                         Qhull::qhull_r)
   graspkit_own_target_flags(hull_sweep)
+  # time or instruction count of one Hull3D benchmark set (docs/performance.md)
+  add_executable(hull3d_timing diagnostics/hull3d_timing.cpp)
+  target_include_directories(hull3d_timing PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(hull3d_timing PRIVATE graspkit::graspkit graspkit_test_support)
+  graspkit_own_target_flags(hull3d_timing)
 endif()
 
 # Every public header compiles on its own (a compile-time check: built in the Release stage,

@@ -15,6 +15,7 @@
 #include "graspkit/geometry/detail/hull_input.hpp"
 #include "graspkit/geometry/detail/hull_linalg.hpp"
 #include "graspkit/geometry/detail/quickhull_engine.hpp"
+#include "graspkit/geometry/detail/size_order.hpp"
 
 /// @file
 /// d-dimensional convex hull by Quickhull (Barber, Dobkin & Huhdanpaa 1996) with thick facets,
@@ -581,6 +582,8 @@ class QuickhullWorkspace {
         const int* gv = gv_.data() + b0;
         LD nrm[detail::kHullMaxDim];
         bool accurate_seed = false;  // (an exact build's seed plane in double-double)
+        LD lo = 0, hi = 0;
+        bool spread_known = false;  // [lo, hi] already taken over the group's vertices
         // a group grown from a seed: the plane of its seed simplex, its union-find root
         const int seed = seeded ? find(gsimp_[group_begin_[g]]) : gsimp_[group_begin_[g]];
         // the seed plane of a tolerance-based group (d >= 4), kept with its offset
@@ -616,6 +619,10 @@ class QuickhullWorkspace {
             if (shi - slo > static_cast<LD>(tol) / 64) {
               accurate_normal_along(sv, d, ne, nrm);
               accurate_seed = true;
+            } else if (m == d) {  // the group is its seed simplex: the same spread
+              lo = slo;
+              hi = shi;
+              spread_known = true;
             }
           }
         } else {
@@ -637,8 +644,7 @@ class QuickhullWorkspace {
             detail::accurate_null_vector(engine_.points_data(), d, sub, nd);
           for (int i = 0; i < d; ++i) nrm[i] = nd[i];
         }
-        LD lo = 0, hi = 0;
-        long_double_spread(gv, m, d, nrm, &lo, &hi);
+        if (!spread_known) long_double_spread(gv, m, d, nrm, &lo, &hi);
         // An exact build's group grew under its seed's engine plane (step 1). Where the
         // accurate plane above leaves a group vertex more than tol below it, that vertex would
         // be listed off its facet (bug B28, rotated noisy 3-D cube surfaces): step 1 is redone
@@ -2148,13 +2154,21 @@ class QuickhullWorkspace {
     const auto opposite = [&](int a, int f) {
       return engine_.fverts(simp_[a])[ridge_slot(simp_[a], f)];
     };
-    order_.resize(static_cast<std::size_t>(s));
+    seeds_.resize(static_cast<std::size_t>(s));
     area_.resize(static_cast<std::size_t>(s));
     sdet_.resize(static_cast<std::size_t>(s));
     glo_.resize(static_cast<std::size_t>(s));
     ghi_.resize(static_cast<std::size_t>(s));
+    if (exact) grows_.resize(static_cast<std::size_t>(s));
     for (int a = 0; a < s; ++a) {
       const int* v = engine_.fverts(simp_[a]);
+      if (exact) {  // would a, as a seed, take a neighbour? (asked here in memory order)
+        const int* nb = engine_.fnbrs(simp_[a]);
+        bool grows = false;
+        for (int k = 0; k < d && !grows; ++k)
+          grows = !(dist(a, opposite(loc_[nb[k]], simp_[a])) < -tau);
+        grows_[static_cast<std::size_t>(a)] = grows ? 1 : 0;
+      }
       Real size = 0;
       if (d == 3) {
         Real c[3];
@@ -2166,17 +2180,21 @@ class QuickhullWorkspace {
         size = std::abs(det);
       }
       area_[static_cast<std::size_t>(a)] = size;
-      order_[static_cast<std::size_t>(a)] = a;
+      seeds_[static_cast<std::size_t>(a)] = {size, a};
       parent_[a] = -1;
     }
-    std::sort(order_.begin(), order_.end(), [&](int a, int b) {
-      const Real x = area_[static_cast<std::size_t>(a)], y = area_[static_cast<std::size_t>(b)];
-      return x > y || (x == y && a < b);
-    });
-    for (const int seed : order_) {
+    detail::sort_by_size_descending(seeds_, seeds_scratch_, seeds_counts_);  // ties by index
+    for (const auto& entry : seeds_) {
+      const int seed = entry.second;
       if (parent_[seed] >= 0) continue;
       parent_[seed] = seed;
       Real lo = 0, hi = 0;
+      // exact: the same test as the growth's first round, so a seed that takes no neighbour
+      // there stays alone (the tests in seed order missed the cache on large hulls)
+      if (exact && !grows_[static_cast<std::size_t>(seed)]) {
+        glo_[static_cast<std::size_t>(seed)] = ghi_[static_cast<std::size_t>(seed)] = 0;
+        continue;
+      }
       if (!exact) {
         seed_plane(seed, d, tol);
         const int* v = engine_.fverts(simp_[seed]);
@@ -2222,6 +2240,12 @@ class QuickhullWorkspace {
         ghi_[static_cast<std::size_t>(ra)] = hi;
         return true;
       };
+      // exact: a group of one simplex that took no neighbour in growth holds no neighbour
+      // (group_holds' first test is one that growth asked)
+      const auto alone = [&](int r) {
+        return exact && group_begin_[r + 1] - group_begin_[r] == 1 &&
+               !grows_[static_cast<std::size_t>(r)];
+      };
       touched_.assign(static_cast<std::size_t>(s), 0);
       bool changed = false;
       for (int a = 0; a < s; ++a) {
@@ -2232,9 +2256,9 @@ class QuickhullWorkspace {
           if (b < a) continue;  // each pair once, both ways
           const int ra = find(a), rb = find(b);
           if (ra == rb || touched_[ra] || touched_[rb]) continue;
-          if (group_holds(ra, rb, opposite(b, f))) {
+          if (!alone(ra) && group_holds(ra, rb, opposite(b, f))) {
             parent_[rb] = ra;
-          } else if (group_holds(rb, ra, engine_.fverts(f)[k])) {
+          } else if (!alone(rb) && group_holds(rb, ra, engine_.fverts(f)[k])) {
             parent_[ra] = rb;
           } else {
             continue;
@@ -2692,7 +2716,11 @@ class QuickhullWorkspace {
   std::vector<unsigned char> split_;  // per simplex: split off a non-coplanar group
   std::vector<int> bad_;              // groups to split in this pass
   std::vector<signed char> orient_;
-  std::vector<int> order_, queue_;       // group_by_seed_planes: seeds by size, growing queue
+  std::vector<unsigned char> grows_;  // group_by_seed_planes, exact: a neighbour fits the plane
+  // group_by_seed_planes: (size, simplex), largest first, and the sort's buffers
+  std::vector<std::pair<Real, int>> seeds_, seeds_scratch_;
+  std::vector<std::uint32_t> seeds_counts_;
+  std::vector<int> queue_;               // group_by_seed_planes: growing queue
   std::vector<Real> area_;               // group_by_seed_planes: size of each simplex
   std::vector<Real> glo_, ghi_;          // group_by_seed_planes: per root, its vertices' distances
   std::vector<Real> snormal_, soffset_;  // group_by_seed_planes: seed planes (d >= 4)
