@@ -7,6 +7,7 @@
 
 #include <random>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include "graspkit/geometry/quickhull.hpp"
@@ -394,6 +395,41 @@ TEST(QuickhullVsQhullDegenerate, SliverTrianglesOfNoisy3DGridsJoin) {
     expect_matches_qhull<double, 3>(noisy_grid_case(seed, 3, 1e-13),
                                     "3-D noisy grid seed " + std::to_string(seed),
                                     noisy_cube_options(), /*check_ridges=*/false);
+}
+
+// The rotated 3-D grids of the sweep family `d3` (tests/diagnostics/hull_sweep.cpp)
+// replayed: k^3 points (k = 4, 6, 8) under a random rotation, with Gaussian noise of
+// deviation 0, 2e-14, 5e-14, 1e-13, 3e-13 or 1e-12, from std::mt19937(seed).
+Eigen::MatrixXd d3_grid_case(unsigned seed, int k, double level) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> gauss(0, 1);
+  for (const int kk : {4, 6, 8})
+    for (const double noise : {0.0, 2e-14, 5e-14, 1e-13, 3e-13, 1e-12}) {
+      Eigen::MatrixXd p = random_rotation(3, rng) * grid_points(3, kk);
+      for (Eigen::Index j = 0; j < p.cols(); ++j)
+        for (int i = 0; i < 3; ++i) p(i, j) += noise * gauss(rng);
+      if (kk == k && noise == level) return p;
+    }
+  return {};
+}
+
+// Session 23 (the `d3` flat triangles, docs/known_hull_bugs.md): triangles of nearly
+// collinear points along a grid edge, at noise 0.4-1 tol, stayed facets. Two gaps: a 3-D
+// fragment that had lost a vertex to step 5 never reached join_neighbour (only slivers did),
+// and join_neighbour's candidate planes (the groups' own and the least-squares plane moved
+// out) left the union's slab above 0.99 tol where a slightly tilted plane holds it (the
+// minimax plane with containment, a linear program: minimax_plane). Each case failed before;
+// the first group needs both changes, the second only the first, the third only the second.
+TEST(QuickhullVsQhullDegenerate, FlatTrianglesOfNoisy3DGridsJoin) {
+  const std::tuple<unsigned, int, double> cases[] = {
+      {34, 6, 2e-14}, {37, 8, 2e-14}, {41, 6, 2e-14}, {58, 8, 2e-14},   // both
+      {17, 4, 5e-14}, {27, 8, 2e-14}, {50, 8, 2e-14},                   // the fragment path
+      {13, 8, 2e-14}, {20, 4, 2e-14}, {28, 8, 1e-13}, {53, 4, 5e-14}};  // the minimax plane
+  for (const auto& [seed, k, noise] : cases)
+    expect_matches_qhull<double, 3>(
+        d3_grid_case(seed, k, noise),
+        "d3 grid seed " + std::to_string(seed) + " k " + std::to_string(k) + " noise " + sci(noise),
+        noisy_cube_options(), /*check_ridges=*/false);
 }
 
 // Bug B28 (session 22): an exact build's group grew under its seed's engine plane (the double

@@ -16,6 +16,7 @@
 #include "graspkit/geometry/detail/hull_linalg.hpp"
 #include "graspkit/geometry/detail/quickhull_engine.hpp"
 #include "graspkit/geometry/detail/size_order.hpp"
+#include "graspkit/geometry/detail/small_lp.hpp"
 
 /// @file
 /// d-dimensional convex hull by Quickhull (Barber, Dobkin & Huhdanpaa 1996) with thick facets,
@@ -789,7 +790,7 @@ class QuickhullWorkspace {
           const int target = same_plane_group(g, d, tol);
           // no group's plane holds the fragment: one plane for it and a neighbour (bug B16),
           // unless step 6b will restore vertices that make it a facet (in 3-D, slivers only)
-          if (target < 0 && seeded && (d >= 4 || sliver) &&
+          if (target < 0 && seeded && (d >= 4 || sliver || exact) &&
               (sliver || !restorable_span(g, d, tol)) &&
               (join_neighbour(g, d, tol, true) || dissolve_fragment(g, d, tol) ||
                (extreme < d && merge_degenerate(g, d, tol, span_tol)))) {
@@ -1341,6 +1342,10 @@ class QuickhullWorkspace {
       consider(ng, goffset_[g], rg);
       if (fragment) {
         LD nrm[detail::kHullMaxDim];
+        LD top = 0;
+        // the thinnest slab near h's plane that holds the union, every point within tol
+        // above it (session 23: the flat triangles of noisy 3-D grids)
+        if (d == 3 && minimax_plane(nh, d, tl, nrm, &top)) consider(nrm, top, -1);
         least_squares_normal(span_idx_.data(), static_cast<int>(span_idx_.size()), d, nrm);
         LD lo = 0, hi = 0;  // (the slab is at least the vertices' own spread)
         long_double_spread(span_idx_.data(), static_cast<int>(span_idx_.size()), d, nrm, &lo, &hi);
@@ -1349,7 +1354,7 @@ class QuickhullWorkspace {
         for (int c = 0; c < d; ++c) cs += nrm[c] * nh[c];
         if (cs < 0)
           for (int c = 0; c < d; ++c) nrm[c] = -nrm[c];
-        LD top = -std::numeric_limits<LD>::infinity();
+        top = -std::numeric_limits<LD>::infinity();
         for (int q = 0; q < engine_.num_points(); ++q)
           top = std::max(top, plane_distance(q, nrm, 0, d));
         consider(nrm, top, -1);
@@ -1369,6 +1374,152 @@ class QuickhullWorkspace {
     if (rh != best_root) parent_[rh] = best_root;
     joined_[static_cast<std::size_t>(g)] = 2;
     joined_[static_cast<std::size_t>(best_h)] = 2;
+    return true;
+  }
+
+  /// Step 6, join_neighbour's last candidate for a fragment: the plane near n0 (unit) that
+  /// holds the union's vertices (span_idx_) in the thinnest slab below it while every input
+  /// point lies within tl above it. A linear program over the tilt: n = n0 + (tl/r)·Σ tᵢeᵢ
+  /// with eᵢ an orthonormal basis of n0's complement, r the union's radius about its
+  /// centroid c and |tᵢ| ≤ 16, offset β about c and width w, all in units of tl: minimise w
+  /// with β − w ≤ nᵀ(u − c) ≤ β for the union's vertices u and nᵀ(x − c) ≤ β + 1 for the
+  /// points x that the tilt can bring above (the others cannot bind). The result is
+  /// normalised and its offset taken again over all points (nrm, off), so it holds every
+  /// point within tl whatever the rounding; the caller measures its slab. False if the
+  /// program found nothing. O(n d) plus the simplex on the binding rows.
+  bool minimax_plane(const long double* n0, int d, long double tl, long double* nrm,
+                     long double* off) {
+    using LD = long double;
+    constexpr LD kTilt = 16;
+    const int mu = static_cast<int>(span_idx_.size());
+    if (mu < d) return false;
+    LD c[detail::kHullMaxDim] = {};
+    for (const int v : span_idx_)
+      for (int i = 0; i < d; ++i) c[i] += static_cast<LD>(engine_.point(v)[i]);
+    for (int i = 0; i < d; ++i) c[i] /= mu;
+    LD r = 0;
+    for (const int v : span_idx_) {
+      LD q = 0;
+      for (int i = 0; i < d; ++i) {
+        const LD x = static_cast<LD>(engine_.point(v)[i]) - c[i];
+        q += x * x;
+      }
+      r = std::max(r, std::sqrt(q));
+    }
+    if (!(r > 0) || !(tl > 0)) return false;
+    // e_1..e_{d-1}: the coordinate axes but the one nearest n0, orthonormalised against n0
+    int skip = 0;
+    for (int i = 1; i < d; ++i)
+      if (std::abs(n0[i]) > std::abs(n0[skip])) skip = i;
+    LD e[detail::kHullMaxDim][detail::kHullMaxDim] = {};
+    int ne = 0;
+    for (int axis = 0; axis < d; ++axis) {
+      if (axis == skip) continue;
+      LD* v = e[ne];
+      for (int i = 0; i < d; ++i) v[i] = i == axis ? 1 : 0;
+      for (int twice = 0; twice < 2; ++twice) {
+        const auto remove = [&](const LD* w) {
+          LD dot = 0;
+          for (int i = 0; i < d; ++i) dot += v[i] * w[i];
+          for (int i = 0; i < d; ++i) v[i] -= dot * w[i];
+        };
+        remove(n0);
+        for (int j = 0; j < ne; ++j) remove(e[j]);
+      }
+      LD norm = 0;
+      for (int i = 0; i < d; ++i) norm += v[i] * v[i];
+      norm = std::sqrt(norm);
+      if (!(norm > 0)) return false;
+      for (int i = 0; i < d; ++i) v[i] /= norm;
+      ++ne;
+    }
+    // height z (tl units) over n0 and tilt coefficients a (per unit t) of point q
+    const int nt = d - 1;
+    const auto coords = [&](int q, LD* z, LD* a) {
+      const Real* x = engine_.point(q);
+      LD h = 0;
+      for (int i = 0; i < d; ++i) h += n0[i] * (static_cast<LD>(x[i]) - c[i]);
+      *z = h / tl;
+      for (int j = 0; j < nt; ++j) {
+        LD t = 0;
+        for (int i = 0; i < d; ++i) t += e[j][i] * (static_cast<LD>(x[i]) - c[i]);
+        a[j] = t / r;
+      }
+    };
+    LD zmax = -std::numeric_limits<LD>::infinity(), zmin = std::numeric_limits<LD>::infinity();
+    LD z = 0, a[detail::kHullMaxDim] = {};
+    for (const int v : span_idx_) {
+      coords(v, &z, a);
+      zmax = std::max(zmax, z);
+      zmin = std::min(zmin, z);
+    }
+    // points the tilt can bring within reach of the plane, which lies at least at
+    // zmax - nt·kTilt (the union's vertices move by at most kTilt·Σ|aᵢ| ≤ nt·kTilt)
+    lp_rows_.clear();
+    LD zpmax = -std::numeric_limits<LD>::infinity();
+    for (int q = 0; q < engine_.num_points(); ++q) {
+      coords(q, &z, a);
+      LD reach = 0;
+      for (int j = 0; j < nt; ++j) reach += kTilt * std::abs(a[j]);
+      if (z + reach < zmax - nt * kTilt) continue;
+      lp_rows_.push_back(q);
+      zpmax = std::max(zpmax, z);
+    }
+    const LD beta0 = std::max(zmax, zpmax - 1), w0 = beta0 - zmin;
+    // y = [t+ (nt), t- (nt), beta+, beta-, omega]: t = t+ - t-, beta = beta0 + beta+ - beta-,
+    // w = w0 - omega; maximise omega
+    const int k = 2 * nt + 3;
+    const int m = 2 * mu + static_cast<int>(lp_rows_.size()) + 2 * nt + 1;
+    lp_a_.assign(static_cast<std::size_t>(m) * k, 0);
+    lp_h_.assign(static_cast<std::size_t>(m), 0);
+    int row = 0;
+    const auto put = [&](const LD* coef, LD sign, LD beta_sign, LD omega, LD rhs) {
+      LD* ar = lp_a_.data() + static_cast<std::size_t>(row) * k;
+      for (int j = 0; j < nt; ++j) {
+        ar[j] = sign * coef[j];
+        ar[nt + j] = -sign * coef[j];
+      }
+      ar[2 * nt] = beta_sign;
+      ar[2 * nt + 1] = -beta_sign;
+      ar[2 * nt + 2] = omega;
+      lp_h_[static_cast<std::size_t>(row)] = rhs;
+      ++row;
+    };
+    for (const int v : span_idx_) {
+      coords(v, &z, a);
+      put(a, 1, -1, 0, beta0 - z);  // below the plane
+      put(a, -1, 1, 1, z - zmin);   // within w of it
+    }
+    for (const int q : lp_rows_) {
+      coords(q, &z, a);
+      put(a, 1, -1, 0, 1 + beta0 - z);  // at most tl above it
+    }
+    for (int j = 0; j < 2 * nt; ++j) {  // |t_j| <= kTilt
+      LD* ar = lp_a_.data() + static_cast<std::size_t>(row) * k;
+      ar[j] = 1;
+      lp_h_[static_cast<std::size_t>(row)] = kTilt;
+      ++row;
+    }
+    lp_a_[static_cast<std::size_t>(row) * k + 2 * nt + 2] = 1;  // omega <= w0
+    lp_h_[static_cast<std::size_t>(row)] = w0;
+    LD obj[2 * detail::kHullMaxDim + 3] = {};
+    obj[2 * nt + 2] = 1;
+    LD y[2 * detail::kHullMaxDim + 3] = {};
+    detail::maximize_lp_from_origin(m, k, lp_a_.data(), lp_h_.data(), obj, y, lp_tab_, lp_basis_);
+    if (!(y[2 * nt + 2] > 0)) return false;  // no thinner slab than at t = 0
+    LD norm = 0;
+    for (int i = 0; i < d; ++i) {
+      nrm[i] = n0[i];
+      for (int j = 0; j < nt; ++j) nrm[i] += (tl / r) * (y[j] - y[nt + j]) * e[j][i];
+      norm += nrm[i] * nrm[i];
+    }
+    norm = std::sqrt(norm);
+    for (int i = 0; i < d; ++i) nrm[i] /= norm;
+    LD top = -std::numeric_limits<LD>::infinity();
+    for (const int v : span_idx_) top = std::max(top, plane_distance(v, nrm, 0, d));
+    for (int q = 0; q < engine_.num_points(); ++q)
+      top = std::max(top, plane_distance(q, nrm, 0, d) - tl);
+    *off = top;
     return true;
   }
 
@@ -2736,8 +2887,11 @@ class QuickhullWorkspace {
   bool sliver_rules_used_ = false;     // extract: and changed a decision
   std::vector<char> span_used_;        // points_span: edges taken
   std::vector<int> span_idx_;          // step 6b: a group's extreme vertices
-  std::vector<int> common_;            // exact_vertex(): points on all of a vertex's facets
-  std::vector<int> cand_;              // merge_overlapping: the groups joining a group
+  // minimax_plane: the points that can bind, and the linear program's data and buffers
+  std::vector<int> lp_rows_, lp_basis_;
+  std::vector<long double> lp_a_, lp_h_, lp_tab_;
+  std::vector<int> common_;  // exact_vertex(): points on all of a vertex's facets
+  std::vector<int> cand_;    // merge_overlapping: the groups joining a group
   struct Slab {
     int group;
     long double lo, hi;
