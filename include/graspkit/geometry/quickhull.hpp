@@ -789,8 +789,9 @@ class QuickhullWorkspace {
           if (joined_[static_cast<std::size_t>(g)]) continue;
           const int target = same_plane_group(g, d, tol);
           // no group's plane holds the fragment: one plane for it and a neighbour (bug B16),
-          // unless step 6b will restore vertices that make it a facet (in 3-D, slivers only)
-          if (target < 0 && seeded && (d >= 4 || sliver || exact) &&
+          // unless step 6b will restore vertices that make it a facet; in 3-D on exact
+          // builds only (which the sliver round's gate implies there)
+          if (target < 0 && seeded && (d >= 4 || exact) &&
               (sliver || !restorable_span(g, d, tol)) &&
               (join_neighbour(g, d, tol, true) || dissolve_fragment(g, d, tol) ||
                (extreme < d && merge_degenerate(g, d, tol, span_tol)))) {
