@@ -413,6 +413,14 @@ Eigen::MatrixXd d3_grid_case(unsigned seed, int k, double level) {
   return {};
 }
 
+// A `d3` grid (d3_grid_case) against Qhull, with the checker but not its ridge rule.
+void expect_d3_grid_matches_qhull(unsigned seed, int k, double noise) {
+  expect_matches_qhull<double, 3>(
+      d3_grid_case(seed, k, noise),
+      "d3 grid seed " + std::to_string(seed) + " k " + std::to_string(k) + " noise " + sci(noise),
+      noisy_cube_options(), /*check_ridges=*/false);
+}
+
 // Session 23 (the `d3` flat triangles, docs/known_hull_bugs.md): triangles of nearly
 // collinear points along a grid edge, at noise 0.4-1 tol, stayed facets. Two gaps: a 3-D
 // fragment that had lost a vertex to step 5 never reached join_neighbour (only slivers did),
@@ -425,11 +433,41 @@ TEST(QuickhullVsQhullDegenerate, FlatTrianglesOfNoisy3DGridsJoin) {
       {34, 6, 2e-14}, {37, 8, 2e-14}, {41, 6, 2e-14}, {58, 8, 2e-14},   // both
       {17, 4, 5e-14}, {27, 8, 2e-14}, {50, 8, 2e-14},                   // the fragment path
       {13, 8, 2e-14}, {20, 4, 2e-14}, {28, 8, 1e-13}, {53, 4, 5e-14}};  // the minimax plane
-  for (const auto& [seed, k, noise] : cases)
-    expect_matches_qhull<double, 3>(
-        d3_grid_case(seed, k, noise),
-        "d3 grid seed " + std::to_string(seed) + " k " + std::to_string(k) + " noise " + sci(noise),
-        noisy_cube_options(), /*check_ridges=*/false);
+  for (const auto& [seed, k, noise] : cases) expect_d3_grid_matches_qhull(seed, k, noise);
+}
+
+// Session 24: flat triangles along the edges of `d3` grids whose union with a neighbour
+// holds under the minimax plane only without the vertices step 5 dropped (points inside a
+// facet or on an edge, which a join takes no incident group from). With them the union's slab
+// was 1.0-1.2 tol; `d3 s12 grid 6 noise 5e-14`, facet {211 214 215} with neighbour {70 211
+// 214}, is 1.16 tol with the dropped 141, 178 and 213 and 0.78 tol without. Each case fails on
+// 5c533eb. (`s59 grid 8 noise 2e-14`, also fixed, is left out: Qhull's default merged-facet
+// volume is wrong there, 7.869 for 8.)
+TEST(QuickhullVsQhullDegenerate, FlatTrianglesJoinWithoutTheirDroppedVertices) {
+  const std::tuple<unsigned, int, double> cases[] = {{12, 6, 5e-14}, {14, 8, 2e-14}, {17, 8, 2e-14},
+                                                     {30, 8, 2e-14}, {31, 8, 5e-14}, {37, 8, 5e-14},
+                                                     {47, 8, 1e-13}};
+  for (const auto& [seed, k, noise] : cases) expect_d3_grid_matches_qhull(seed, k, noise);
+}
+
+// Session 24: the minimax plane of session 23 in 4-D to 6-D. Flat fragments of noisy cubes
+// at 0.7-1.7 tol of noise (cube corners listed on a facet that spans a (d-2)-flat, with an
+// adjacent facet coplanar) and sliver facets of rotated 5-D grids join a neighbour under a
+// plane tilted by a few tol per unit length. 5-D seed 268 is the case analysed in session 19
+// (docs/known_hull_bugs.md, "5-D flat fragments"): the pyramid over a 3-face of the cube,
+// neither a facet nor part of one under the groups' own planes. Each case fails on 5c533eb.
+TEST(QuickhullVsQhullDegenerate, FlatFragmentsJoinUnderTheMinimaxPlaneIn4DTo6D) {
+  expect_noisy_cube_matches_qhull(232, 3e-14);
+  for (const unsigned seed : {423u, 1045u, 1365u, 2104u})
+    expect_noisy_cube_matches_qhull(seed, 5e-14);
+  expect_noisy_cube_matches_qhull(1003, 7e-14);
+  for (const unsigned seed : {16u, 268u, 353u})
+    expect_noisy_cube_matches_qhull(seed, 5e-14, 5, 120);
+  expect_noisy_cube_matches_qhull(34, 5e-14, 6, 200);
+  for (const unsigned seed : {9u, 14u, 20u})
+    expect_matches_qhull<double, kDyn>(noisy_grid_case(seed, 5, 1e-13),
+                                       "5-D noisy grid seed " + std::to_string(seed),
+                                       noisy_cube_options(), /*check_ridges=*/false);
 }
 
 // Bug B28 (session 22): an exact build's group grew under its seed's engine plane (the double

@@ -1290,13 +1290,15 @@ class QuickhullWorkspace {
   /// Step 6 (bugs B16, B17): joins group g with one adjacent group h when one plane
   /// holds both, that is when every vertex of the two lies within a slab of 0.99 tol that
   /// includes the plane (the rule of group_by_seed_planes). The candidate planes are h's and
-  /// g's and, for a `fragment` (a group whose vertices do not make a facet), the least-squares
-  /// plane of the union moved out to the farthest input point, so that it holds every point;
-  /// of the neighbours and planes that hold their union, the thinnest slab wins (a plane of
-  /// the groups on ties). Without `fragment` only neighbours are tried of which one has no
-  /// extreme vertex more than tol from the other's plane, apart from those they share (the
-  /// pair would be one hyperplane; see the checker's rule 7). True if g was joined (both are
-  /// marked in joined_). O(neighbours · vertices · d), plus O(n d) per least-squares plane.
+  /// g's and, for a `fragment` (a group whose vertices do not make a facet), the minimax plane
+  /// near h's (minimax_plane) and the least-squares plane of the union moved out to the
+  /// farthest input point, both holding every point; in 3-D a fragment's union leaves out the
+  /// vertices step 5 dropped. Of the neighbours and planes that hold their union, the
+  /// thinnest slab wins (a plane of the groups on ties). Without `fragment` only neighbours
+  /// are tried of which one has no extreme vertex more than tol from the other's plane, apart
+  /// from those they share (the pair would be one hyperplane; see the checker's rule 7). True
+  /// if g was joined (both are marked in joined_). O(neighbours · vertices · d), plus, for a
+  /// fragment, O(n d) and a linear program on the binding rows per neighbour.
   bool join_neighbour(int g, int d, Real tol, bool fragment) {
     using LD = long double;
     const LD tl = static_cast<LD>(tol);
@@ -1321,6 +1323,24 @@ class QuickhullWorkspace {
       }
       // the union's vertices
       compare_vertex_lists(g, h, nullptr, &span_idx_);
+      // In 3-D, a fragment's union without the vertices step 5 dropped (session 24): a
+      // dropped vertex lies inside a facet or on an edge of two, and a join only takes
+      // incident groups away from it. Their depth below the plane changes no guarantee (every
+      // point is within tol above it), and with them the slab of `d3 s12 grid 6 noise 5e-14`
+      // was 1.16 tol where its listed vertices spread 0.78. (Not in d >= 4: there, testing
+      // only the extreme vertices joined fragments whose dropped vertices lay 2 tol below or
+      // were later listed off the plane, 4-D cube seeds 45 and 1193 of the tests, and doubled
+      // the failures of `hull_sweep grid 64 512`.) The extraction's final check covers it.
+      if (fragment && d == 3 && sliver_rules_) {
+        int kept = 0;
+        for (const int v : span_idx_) kept += redundant_[v] ? 0 : 1;
+        if (kept >= d && kept < static_cast<int>(span_idx_.size())) {
+          span_idx_.erase(std::remove_if(span_idx_.begin(), span_idx_.end(),
+                                         [&](int v) { return redundant_[v] != 0; }),
+                          span_idx_.end());
+          sliver_rules_used_ = true;
+        }
+      }
       // the slab of the union's vertices and the plane nrmᵀx = off, if thinner than best
       const auto consider = [&](const LD* nrm, LD off, int root) {
         LD lo = 0, hi = 0;
@@ -1345,8 +1365,9 @@ class QuickhullWorkspace {
         LD nrm[detail::kHullMaxDim];
         LD top = 0;
         // the thinnest slab near h's plane that holds the union, every point within tol
-        // above it (session 23: the flat triangles of noisy 3-D grids)
-        if (d == 3 && minimax_plane(nh, d, tl, nrm, &top)) consider(nrm, top, -1);
+        // above it (session 23: the flat triangles of noisy 3-D grids; session 24: in every
+        // dimension, the flat fragments of noisy 4-D to 6-D cubes and 5-D grids)
+        if (minimax_plane(nh, d, tl, nrm, &top)) consider(nrm, top, -1);
         least_squares_normal(span_idx_.data(), static_cast<int>(span_idx_.size()), d, nrm);
         LD lo = 0, hi = 0;  // (the slab is at least the vertices' own spread)
         long_double_spread(span_idx_.data(), static_cast<int>(span_idx_.size()), d, nrm, &lo, &hi);
@@ -1378,7 +1399,7 @@ class QuickhullWorkspace {
     return true;
   }
 
-  /// Step 6, join_neighbour's last candidate for a fragment: the plane near n0 (unit) that
+  /// Step 6, a candidate plane of join_neighbour for a fragment: the plane near n0 (unit) that
   /// holds the union's vertices (span_idx_) in the thinnest slab below it while every input
   /// point lies within tl above it. A linear program over the tilt: n = n0 + (tl/r)·Σ tᵢeᵢ
   /// with eᵢ an orthonormal basis of n0's complement, r the union's radius about its
@@ -1454,6 +1475,12 @@ class QuickhullWorkspace {
       zmax = std::max(zmax, z);
       zmin = std::min(zmin, z);
     }
+    // No tilt can bring the union within a slab of tl: each vertex moves by at most nt·kTilt
+    // (in units of tl) before the normalisation, which divides by at most
+    // sqrt(1 + nt (kTilt tl / r)^2) (session 24: in 5-D most neighbours of a fragment lie at
+    // a large angle to it, and their programs were wasted)
+    const LD shrink = std::sqrt(1 + nt * (kTilt * tl / r) * (kTilt * tl / r));
+    if ((zmax - zmin) - 2 * nt * kTilt > shrink) return false;
     // points the tilt can bring within reach of the plane, which lies at least at
     // zmax - nt·kTilt (the union's vertices move by at most kTilt·Σ|aᵢ| ≤ nt·kTilt)
     lp_rows_.clear();
