@@ -116,6 +116,11 @@ if(GRASPKIT_BUILD_DIAGNOSTICS)
   target_include_directories(hull3d_timing PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(hull3d_timing PRIVATE graspkit::graspkit graspkit_test_support)
   graspkit_own_target_flags(hull3d_timing)
+  # instruction count of step 6's repairs on noisy sets (docs/performance.md)
+  add_executable(noisy_hull_cost diagnostics/noisy_hull_cost.cpp)
+  target_include_directories(noisy_hull_cost PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(noisy_hull_cost PRIVATE graspkit::graspkit graspkit_test_support)
+  graspkit_own_target_flags(noisy_hull_cost)
 endif()
 
 # Every public header compiles on its own (a compile-time check: built in the Release stage,

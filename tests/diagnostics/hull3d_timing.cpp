@@ -1,19 +1,23 @@
 // Times (or, under valgrind, counts the instructions of) graspkit's 3-D hull of one of the
 // Hull3D benchmark sets, for before/after comparisons of the 3-D path (docs/performance.md).
 // Not a test: it asserts nothing. Built only with -DGRASPKIT_BUILD_DIAGNOSTICS=ON:
-//   build/<dir>/tests/hull3d_timing <kind> <n> <reps> [one-shot]
+//   build/<dir>/tests/hull3d_timing <kind> <n> <reps> [one-shot] [morton]
 //  - kind: 0 ball, 1 sphere, 2 cube, 3 noisy cube surface (noise 1e-13); n: 10^3, 10^4 or
 //    10^5 points, drawn with the seeds of quickhull_benchmark's Hull3D rows;
 //  - reps hulls, each timed; a reused QuickhullWorkspace, or quickhull() (a fresh workspace
 //    per hull) when one-shot is 1;
+//  - morton 1: the points sorted by a 3-D Morton key (21 bits per axis) before timing, the
+//    experiment of docs/performance.md, session 24 (the sort is not timed);
 //  - prints the facet count and the minimum and median time per hull.
 // Instructions: valgrind --tool=callgrind hull3d_timing <kind> <n> 1 (includes the points).
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "graspkit/geometry/quickhull.hpp"
@@ -23,21 +27,42 @@ int main(int argc, char** argv) {
   namespace gt = graspkit::test;
   if (argc < 4) {
     std::fprintf(stderr,
-                 "usage: hull3d_timing <kind 0-3> <n 1000|10000|100000> <reps> [one-shot]\n");
+                 "usage: hull3d_timing <kind 0-3> <n 1000|10000|100000> <reps> [one-shot] "
+                 "[morton]\n");
     return 2;
   }
   const int kind = std::atoi(argv[1]), n = std::atoi(argv[2]), reps = std::atoi(argv[3]);
   const bool one_shot = argc > 4 && std::atoi(argv[4]) != 0;
+  const bool morton = argc > 5 && std::atoi(argv[5]) != 0;
   const int size_index = n == 1000 ? 0 : n == 10000 ? 1 : n == 100000 ? 2 : -1;
   if (kind < 0 || kind > 3 || size_index < 0 || reps < 1) {
     std::fprintf(stderr, "hull3d_timing: bad arguments\n");
     return 2;
   }
   std::mt19937 rng{777u + static_cast<unsigned>(kind * 3 + size_index)};  // as the benchmark
-  const Eigen::Matrix3Xd p = kind == 0   ? Eigen::Matrix3Xd(gt::ball_points(3, n, rng))
-                             : kind == 1 ? Eigen::Matrix3Xd(gt::sphere_points(3, n, rng))
-                             : kind == 2 ? Eigen::Matrix3Xd(gt::cube_points(3, n, rng))
-                                         : gt::noisy_cube_surface_points(n, 1e-13, rng);
+  Eigen::Matrix3Xd p = kind == 0   ? Eigen::Matrix3Xd(gt::ball_points(3, n, rng))
+                       : kind == 1 ? Eigen::Matrix3Xd(gt::sphere_points(3, n, rng))
+                       : kind == 2 ? Eigen::Matrix3Xd(gt::cube_points(3, n, rng))
+                                   : gt::noisy_cube_surface_points(n, 1e-13, rng);
+  if (morton) {  // interleave the bits of the coordinates scaled to [0, 2^21) per axis
+    const Eigen::Vector3d lo = p.rowwise().minCoeff(), span = p.rowwise().maxCoeff() - lo;
+    std::vector<std::pair<std::uint64_t, int>> keys(static_cast<std::size_t>(p.cols()));
+    for (int j = 0; j < p.cols(); ++j) {
+      std::uint64_t key = 0;
+      std::uint32_t cell[3];
+      for (int i = 0; i < 3; ++i)
+        cell[i] =
+            static_cast<std::uint32_t>((p(i, j) - lo[i]) / (span[i] > 0 ? span[i] : 1) * 2097151.0);
+      for (int bit = 20; bit >= 0; --bit)
+        for (int i = 0; i < 3; ++i) key = (key << 1) | ((cell[i] >> bit) & 1u);
+      keys[static_cast<std::size_t>(j)] = {key, j};
+    }
+    std::sort(keys.begin(), keys.end());
+    Eigen::Matrix3Xd sorted(3, p.cols());
+    for (int j = 0; j < p.cols(); ++j)
+      sorted.col(j) = p.col(keys[static_cast<std::size_t>(j)].second);
+    p = sorted;
+  }
   graspkit::QuickhullWorkspace<double, 3> workspace;
   std::vector<double> ms;
   int facets = 0;
