@@ -438,7 +438,7 @@ TEST(QuickhullVsQhullDegenerate, FlatTrianglesOfNoisy3DGridsJoin) {
 
 // Session 24: flat triangles along the edges of `d3` grids whose union with a neighbour
 // holds under the minimax plane only without the vertices step 5 dropped (points inside a
-// facet or on an edge, which a join takes no incident group from). With them the union's slab
+// facet or on an edge of two; a join only takes incident groups from them). With them the slab
 // was 1.0-1.2 tol; `d3 s12 grid 6 noise 5e-14`, facet {211 214 215} with neighbour {70 211
 // 214}, is 1.16 tol with the dropped 141, 178 and 213 and 0.78 tol without. Each case fails on
 // 5c533eb. (`s59 grid 8 noise 2e-14`, also fixed, is left out: Qhull's default merged-facet
@@ -451,7 +451,7 @@ TEST(QuickhullVsQhullDegenerate, FlatTrianglesJoinWithoutTheirDroppedVertices) {
 }
 
 // Session 24: the minimax plane of session 23 in 4-D to 6-D. Flat fragments of noisy cubes
-// at 0.7-1.7 tol of noise (cube corners listed on a facet that spans a (d-2)-flat, with an
+// at 0.8-1.9 tol of noise (cube corners listed on a facet that spans a (d-2)-flat, with an
 // adjacent facet coplanar) and sliver facets of rotated 5-D grids join a neighbour under a
 // plane tilted by a few tol per unit length. 5-D seed 268 is the case analysed in session 19
 // (docs/known_hull_bugs.md, "5-D flat fragments"): the pyramid over a 3-face of the cube,

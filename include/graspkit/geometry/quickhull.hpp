@@ -1329,8 +1329,9 @@ class QuickhullWorkspace {
       // point is within tol above it), and with them the slab of `d3 s12 grid 6 noise 5e-14`
       // was 1.16 tol where its listed vertices spread 0.78. (Not in d >= 4: there, testing
       // only the extreme vertices joined fragments whose dropped vertices lay 2 tol below or
-      // were later listed off the plane, 4-D cube seeds 45 and 1193 of the tests, and doubled
-      // the failures of `hull_sweep grid 64 512`.) The extraction's final check covers it.
+      // were later listed off the plane, 4-D cube seeds 45 and 1193 of the tests, and made
+      // `hull_sweep grid 64 512` fail on 162 cases, not 40.) The extraction's final check
+      // covers it.
       if (fragment && d == 3 && sliver_rules_) {
         int kept = 0;
         for (const int v : span_idx_) kept += redundant_[v] ? 0 : 1;
