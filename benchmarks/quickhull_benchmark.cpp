@@ -12,13 +12,15 @@
 //   Hull3D_*   : full 3-D hull of 10^3..10^6 points (ball, sphere, cube, and a cube surface
 //                with Gaussian noise 1e-13, nearly coplanar at the hull tolerance, bug B8 of
 //                docs/known_hull_bugs.md); Hull3D_Graspkit reuses a workspace,
-//                Hull3D_GraspkitOneShot calls quickhull() (a fresh one per hull)
+//                Hull3D_GraspkitOneShot calls quickhull() (a fresh one per hull),
+//                Hull3D_GraspkitInputOrder keeps the input order (no Morton order)
 //   HullMesh_* : full 3-D hull of the vertices of five YCB meshes (../shared/meshes; skipped
 //                with an error message when absent)
 
 #include <benchmark/benchmark.h>
 
 #include <iterator>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -266,6 +268,17 @@ void Hull3D_GraspkitOneShot(benchmark::State& state) {
   state.SetComplexityN(c.p.cols());
 }
 
+/// Hull3D_Graspkit with the points kept in input order (spatial_order_min_points above N;
+/// the behaviour before session 25), for the gain of the Morton order from one run.
+void Hull3D_GraspkitInputOrder(benchmark::State& state) {
+  const Case3& c = case3(state);
+  graspkit::QuickhullWorkspace<double, 3> ws;
+  graspkit::QuickhullOptions<double> o;
+  o.spatial_order_min_points = std::numeric_limits<int>::max();
+  time_hull(state, [&] { return ws.compute(c.p, o).num_facets(); });
+  state.SetComplexityN(c.p.cols());
+}
+
 void hull3_args(benchmark::internal::Benchmark* b) {
   for (int kind = 0; kind < 4; ++kind) {
     for (int n : {1000, 10000, 100000, 1000000}) b->Args({kind, n});
@@ -276,6 +289,7 @@ void hull3_args(benchmark::internal::Benchmark* b) {
 BENCHMARK(Hull3D_Qhull)->Apply(hull3_args);
 BENCHMARK(Hull3D_Graspkit)->Apply(hull3_args);
 BENCHMARK(Hull3D_GraspkitOneShot)->Apply(hull3_args);
+BENCHMARK(Hull3D_GraspkitInputOrder)->Apply(hull3_args);
 
 // --- 4-D to 6-D noisy cube surfaces (bug B10's family) ----------------------------------------
 // Points on the surface of [-1, 1]^d with noise 1e-13 (~3 tol): the tolerance-based build stops

@@ -17,6 +17,7 @@
 #include "graspkit/geometry/detail/quickhull_engine.hpp"
 #include "graspkit/geometry/detail/size_order.hpp"
 #include "graspkit/geometry/detail/small_lp.hpp"
+#include "graspkit/geometry/detail/spatial_order.hpp"
 
 /// @file
 /// d-dimensional convex hull by Quickhull (Barber, Dobkin & Huhdanpaa 1996) with thick facets,
@@ -74,6 +75,16 @@ struct QuickhullOptions {
   /// the exact construction return false (exact signs rule it out), the tolerance-merged hull
   /// is returned. About 1.6-1.9x the cost of exact_construction on grasp wrench sets.
   bool exact_facets = false;
+  /// 3-D inputs of at least this many points are stored in Morton (Z-)order of their
+  /// coordinates before the build (docs/quickhull.md, "Point order of large 3-D inputs"), so
+  /// that the points of one facet's outside set lie close in memory; indices in the result
+  /// still refer to the input's columns. It changes no hull of points in general position
+  /// (the same facets, vertices and volume); where several triangulations of a facet are
+  /// possible (coplanar points) the simplices may differ, as they may for reordered input.
+  /// Hulls of 10^5 random points take 5 % (sphere) to 17 % (noisy cube surface) less time;
+  /// the workspace needs 12 more bytes per point. Must be >= 0; 0 orders every 3-D input, a
+  /// value above N keeps the input order.
+  int spatial_order_min_points = 10000;
 };
 
 template <typename Scalar, int Dim>
@@ -211,8 +222,7 @@ class QuickhullWorkspace {
                       const QuickhullOptions<Scalar>& options = {}) {
     static constexpr const char* kFn = "graspkit::QuickhullWorkspace::compute";
     validate(points, options, kFn);
-    engine_.load(points);
-    run_normalized(options);
+    load_and_run(points, options);
     return hull_;
   }
 
@@ -246,6 +256,67 @@ class QuickhullWorkspace {
                        const QuickhullOptions<Scalar>& options, const char* fn) {
     detail::validate_hull_points<Dim>(points, 1, fn);
     detail::validate_hull_tolerances(options.relative_tolerance, options.absolute_tolerance, fn);
+    detail::require(options.spatial_order_min_points >= 0, fn,
+                    "options.spatial_order_min_points must be >= 0, got ",
+                    options.spatial_order_min_points);
+  }
+
+  /// Loads `points` into the engine (in Morton order when 3-D with at least
+  /// options.spatial_order_min_points of them) and computes hull_, its indices referring to
+  /// the columns of `points`.
+  template <typename Derived>
+  void load_and_run(const Eigen::MatrixBase<Derived>& points,
+                    const QuickhullOptions<Scalar>& options) {
+    engine_.load(points);
+    spatially_ordered_ = false;
+    if (engine_.dim() == 3 && engine_.num_points() >= options.spatial_order_min_points)
+      order_points_spatially(points);
+    run_normalized(options);
+    if (spatially_ordered_) restore_input_indices(hull_);
+  }
+
+  /// Permutes the engine's 3-D points into Morton order; order_[i] is the input column of
+  /// engine point i. The loaded points give the order, and are then loaded again from
+  /// `points` in that order (as load() converts them): a copy of the loaded points would
+  /// double their memory, which on a cold workspace costs more in page faults than the order
+  /// saves (10^6 points: 24 MB); permuting them in place, cycle by cycle, made the warm 10^6
+  /// ball and cube hulls 20-25 % slower than this gather.
+  template <typename Derived>
+  void order_points_spatially(const Eigen::MatrixBase<Derived>& points) {
+    const int n = engine_.num_points();
+    Real* x = engine_.raw_points();
+    detail::morton_order3(x, n, order_, order_buffers_);
+    for (int i = 0; i < n; ++i) {
+      const int from = order_[static_cast<std::size_t>(i)];
+      for (int a = 0; a < 3; ++a)
+        x[3 * static_cast<std::size_t>(i) + static_cast<std::size_t>(a)] =
+            static_cast<Real>(points(a, from));
+    }
+    spatially_ordered_ = true;
+  }
+
+  /// Maps the point indices of h (and of its subspace hull) from engine order back to the
+  /// input's columns, keeping every list sorted.
+  /// O(N + total list length): the vertex list by a pass over marks (a sort of 10^5 vertices
+  /// took 7 % of the sphere's hull), the facet lists by insertion (most have 3 entries).
+  /// The marks reuse the order's scratch buffer, so a cold workspace touches no more memory.
+  template <typename S, int D>
+  void restore_input_indices(ConvexHull<S, D>& h) {
+    std::vector<std::uint32_t>& marks = order_buffers_.sorted_keys;
+    marks.assign(order_.size(), 0);
+    for (const int v : h.vertices_) marks[static_cast<std::size_t>(order_[v])] = 1;
+    h.vertices_.clear();
+    for (std::size_t j = 0; j < marks.size(); ++j)
+      if (marks[j]) h.vertices_.push_back(static_cast<int>(j));
+    for (std::vector<int>& list : h.facet_vertices_) {
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const int v = order_[static_cast<std::size_t>(list[i])];
+        std::size_t k = i;
+        for (; k > 0 && list[k - 1] > v; --k) list[k] = list[k - 1];
+        list[k] = v;
+      }
+    }
+    if (h.subspace_) restore_input_indices(*h.subspace_);
   }
 
   void reset_hull(HullStatus status, int d, int rank, Real tol) {
@@ -2881,6 +2952,11 @@ class QuickhullWorkspace {
   Engine engine_;
   Hull hull_;
   int skipped_ = 0;
+  // load_and_run(): whether the engine holds the points in Morton order, order_[i] the input
+  // column of engine point i, and the order's buffers
+  bool spatially_ordered_ = false;
+  std::vector<int> order_;
+  detail::MortonBuffers order_buffers_;
   std::unique_ptr<QuickhullWorkspace<Scalar, Eigen::Dynamic>> sub_;
   // list pools of resize_lists(), one per list of lists so that each list gets its own back
   std::vector<std::vector<int>> spare_vertex_lists_, spare_neighbor_lists_, spare_sub_lists_[2];
@@ -3087,8 +3163,7 @@ ConvexHull<Scalar, Dim> quickhull(const Eigen::MatrixBase<Derived>& points,
   QuickhullWorkspace<Scalar, Dim> ws;
   static constexpr const char* kFn = "graspkit::quickhull";
   QuickhullWorkspace<Scalar, Dim>::validate(points, options, kFn);
-  ws.engine_.load(points);
-  ws.run_normalized(options);
+  ws.load_and_run(points, options);
   return ws.take_hull();
 }
 
