@@ -10,6 +10,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "graspkit/geometry/quickhull.hpp"
 #include "support/exact_hull_checker.hpp"
@@ -58,6 +59,38 @@ TEST(QuickhullMeshes, MatchQhull) {
     const Eigen::MatrixXd p = mesh_points(name);
     ASSERT_GE(p.cols(), 4) << name;
     if (run_mesh(p)) expect_matches_qhull<double, 3>(p, name);
+  }
+}
+
+// The meshes in Morton order (spatial_order_min_points = 0: by default only 3-D inputs of 10^4
+// points or more are ordered, and these have at most 7.9k vertices): Qhull and the checker
+// agree as in input order, with the same vertices and facets as the input-order hull up to
+// the copy taken of a duplicated vertex (the OBJ files repeat vertices along seams, and
+// not_convex and tube get other copies in Morton order).
+TEST(QuickhullMeshes, MatchQhullInMortonOrder) {
+  if (!meshes_present()) GTEST_SKIP() << "shared meshes not found in '" << shared_mesh_dir() << "'";
+  QuickhullOptions<double> o;
+  o.spatial_order_min_points = 0;
+  for (const char* name : kMeshes) {
+    const Eigen::MatrixXd p = mesh_points(name);
+    if (!run_mesh(p)) continue;
+    const auto hull = quickhull<double, 3>(Eigen::Matrix3Xd(p), o);
+    ASSERT_EQ(hull.status(), HullStatus::kOk) << name;
+    const QhullHull q = qhull_hull(p);
+    ASSERT_TRUE(q.ok()) << name << ": Qhull failed: " << q.message;
+    EXPECT_TRUE(check_hull_object(p, hull, checker_options_for(p, hull))) << name;
+    HullCompareOptions c;
+    c.distance_tolerance = 2.0 * hull.tolerance();
+    EXPECT_TRUE(compare_with_qhull(p, hull, q, c)) << name;
+    const auto input_order = quickhull<double, 3>(Eigen::Matrix3Xd(p));
+    const std::vector<int> rep = detail::duplicate_representatives(p);
+    EXPECT_EQ(detail::canonical(hull.vertices(), rep),
+              detail::canonical(input_order.vertices(), rep))
+        << name;
+    EXPECT_EQ(hull.num_facets(), input_order.num_facets()) << name;
+    EXPECT_EQ(detail::canonical_facet_sets(hull.facet_vertices(), rep),
+              detail::canonical_facet_sets(input_order.facet_vertices(), rep))
+        << name;
   }
 }
 

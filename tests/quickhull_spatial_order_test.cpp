@@ -250,17 +250,26 @@ TEST(QuickhullSpatialOrder, NearCoplanarInputGivesAValidHull) {
   }
 }
 
-TEST(QuickhullSpatialOrder, DuplicatesGiveTheSameVerticesAsInInputOrder) {
-  // duplicates share a Morton key and stay in input order, so the copy that becomes the
-  // vertex is the one of the input-order build (not always the first column in either)
+TEST(QuickhullSpatialOrder, DuplicatesGiveTheSameHullUpToTheCopyTaken) {
+  // which copy of a duplicated point is listed depends on the insertion order (equal
+  // farthest points), so the hulls are compared with duplicates identified
   std::mt19937 rng(26);
   const Eigen::Matrix3Xd p = with_duplicates(ball_points(3, 8000, rng), 8000, rng);
   const auto [ordered, input] = both_orders<double>(p);
-  expect_same_hull(ordered, input, 1e-12, "ball with duplicates");
-  // one vertex per distinct point
+  ASSERT_EQ(ordered.status(), HullStatus::kOk);
+  const std::vector<int> rep = detail::duplicate_representatives(p);
+  EXPECT_EQ(detail::canonical(ordered.vertices(), rep), detail::canonical(input.vertices(), rep));
+  EXPECT_EQ(ordered.num_facets(), input.num_facets());
+  EXPECT_EQ(detail::canonical_facet_sets(ordered.facet_vertices(), rep),
+            detail::canonical_facet_sets(input.facet_vertices(), rep));
+  EXPECT_NEAR(ordered.volume(), input.volume(), 1e-12 * input.volume());
+  // one listed vertex per distinct point, and facets list the same copy as vertices()
   std::set<std::tuple<double, double, double>> distinct;
   for (const int v : ordered.vertices()) distinct.insert({p(0, v), p(1, v), p(2, v)});
   EXPECT_EQ(distinct.size(), ordered.vertices().size());
+  for (const auto& list : ordered.facet_vertices())
+    for (const int v : list)
+      EXPECT_TRUE(std::binary_search(ordered.vertices().begin(), ordered.vertices().end(), v));
 }
 
 TEST(QuickhullSpatialOrder, LowerDimensionalInputMapsTheSubspaceHull) {
