@@ -207,6 +207,29 @@ TEST(WorkspaceAlloc, QuickhullWorkspaceIn3DAndFloat) {
   }
 }
 
+TEST(WorkspaceAlloc, QuickhullWorkspaceInMortonOrder) {
+  // 3-D inputs of 10^4 points and more are built in Morton order (docs/quickhull.md, "Point
+  // order of large 3-D inputs"): the order's buffers are kept too, for full-dimensional and
+  // flat inputs, and switching to a small (unordered) set and back allocates nothing
+  std::mt19937 rng{kSeed + 2};
+  const Eigen::Matrix3Xd ball = graspkit::test::ball_points(3, 12000, rng);
+  const Eigen::Matrix3Xd flat = graspkit::test::rank_deficient_points(3, 2, 11000, rng);
+  const Eigen::Matrix3Xd small = graspkit::test::ball_points(3, 300, rng);
+  graspkit::QuickhullWorkspace<double, 3> ws;
+  for (int warm = 0; warm < 2; ++warm)
+    for (const auto* p : {&ball, &flat, &small}) (void)ws.compute(*p);
+  for (const auto* p : {&ball, &small, &ball}) {
+    (void)ws.compute(*p);
+    const HeapEvents e = count_heap([&] { (void)ws.compute(*p); });
+    EXPECT_EQ(e.news, 0) << p->cols() << " points";
+    EXPECT_EQ(e.eigen, 0) << p->cols() << " points";
+  }
+  (void)ws.compute(flat);
+  const HeapEvents f = count_heap([&] { (void)ws.compute(flat); });
+  EXPECT_EQ(f.news, 0);
+  EXPECT_EQ(f.eigen, 0);
+}
+
 TEST(WorkspaceAlloc, QualityWorkspaceAllocatesOnlyForFullHulls) {
   const auto sets = grasp_sets();
   for (auto alg : {graspkit::QualityAlgorithm::kAuto, graspkit::QualityAlgorithm::kExpansion,
