@@ -324,9 +324,7 @@ Eigen::MatrixXd noisy_grid_case(unsigned seed, int dim, double level) {
   for (int d = 2; d <= 5; ++d) {
     const Eigen::MatrixXd g = grid_points(d, d <= 3 ? 5 : 3);
     for (const double noise : {0.0, 1e-13, 1e-11}) {
-      Eigen::MatrixXd p = random_rotation(d, rng) * g;
-      for (Eigen::Index j = 0; j < p.cols(); ++j)
-        for (int i = 0; i < d; ++i) p(i, j) += noise * gauss(rng);
+      Eigen::MatrixXd p = with_gaussian_noise(random_rotation(d, rng) * g, noise, gauss, rng);
       if (d == dim && noise == level) return p;
     }
   }
@@ -405,9 +403,8 @@ Eigen::MatrixXd d3_grid_case(unsigned seed, int k, double level) {
   std::normal_distribution<double> gauss(0, 1);
   for (const int kk : {4, 6, 8})
     for (const double noise : {0.0, 2e-14, 5e-14, 1e-13, 3e-13, 1e-12}) {
-      Eigen::MatrixXd p = random_rotation(3, rng) * grid_points(3, kk);
-      for (Eigen::Index j = 0; j < p.cols(); ++j)
-        for (int i = 0; i < 3; ++i) p(i, j) += noise * gauss(rng);
+      Eigen::MatrixXd p =
+          with_gaussian_noise(random_rotation(3, rng) * grid_points(3, kk), noise, gauss, rng);
       if (kk == k && noise == level) return p;
     }
   return {};

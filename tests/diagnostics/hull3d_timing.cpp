@@ -6,22 +6,22 @@
 //    or 10^6 points, drawn with the seeds of quickhull_benchmark's Hull3D rows;
 //  - reps hulls, each timed; a reused QuickhullWorkspace, or quickhull() (a fresh workspace
 //    per hull) when one-shot is 1;
-//  - morton 1: the points sorted by a 3-D Morton key (21 bits per axis) before timing, the
-//    experiment of docs/performance.md, session 24 (the sort is not timed);
-//  - order-min: QuickhullOptions::spatial_order_min_points (default 10^4; 1000000 keeps the
-//    input order, the behaviour before session 25);
+//  - morton 1: the points put in Morton order on the caller's side before timing
+//    (detail::morton_order3, the sort is not timed); the experiment of docs/performance.md,
+//    session 24, which used 21-bit keys and std::sort, when combined with order-min above n;
+//  - order-min: QuickhullOptions::spatial_order_min_points (default 10^4; a value above n,
+//    e.g. 1000000000, keeps the input order, the behaviour before session 25);
 //  - prints the facet count and the minimum and median time per hull.
 // Instructions: valgrind --tool=callgrind hull3d_timing <kind> <n> 1 (includes the points).
 
 #include <algorithm>
 #include <chrono>
-#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
-#include <utility>
 #include <vector>
 
+#include "graspkit/geometry/detail/spatial_order.hpp"
 #include "graspkit/geometry/quickhull.hpp"
 #include "support/point_sets.hpp"
 
@@ -50,23 +50,12 @@ int main(int argc, char** argv) {
                        : kind == 1 ? Eigen::Matrix3Xd(gt::sphere_points(3, n, rng))
                        : kind == 2 ? Eigen::Matrix3Xd(gt::cube_points(3, n, rng))
                                    : gt::noisy_cube_surface_points(n, 1e-13, rng);
-  if (morton) {  // interleave the bits of the coordinates scaled to [0, 2^21) per axis
-    const Eigen::Vector3d lo = p.rowwise().minCoeff(), span = p.rowwise().maxCoeff() - lo;
-    std::vector<std::pair<std::uint64_t, int>> keys(static_cast<std::size_t>(p.cols()));
-    for (int j = 0; j < p.cols(); ++j) {
-      std::uint64_t key = 0;
-      std::uint32_t cell[3];
-      for (int i = 0; i < 3; ++i)
-        cell[i] =
-            static_cast<std::uint32_t>((p(i, j) - lo[i]) / (span[i] > 0 ? span[i] : 1) * 2097151.0);
-      for (int bit = 20; bit >= 0; --bit)
-        for (int i = 0; i < 3; ++i) key = (key << 1) | ((cell[i] >> bit) & 1u);
-      keys[static_cast<std::size_t>(j)] = {key, j};
-    }
-    std::sort(keys.begin(), keys.end());
+  if (morton) {
+    std::vector<int> order;
+    graspkit::detail::MortonBuffers buffers;
+    graspkit::detail::morton_order3(p.data(), n, order, buffers);
     Eigen::Matrix3Xd sorted(3, p.cols());
-    for (int j = 0; j < p.cols(); ++j)
-      sorted.col(j) = p.col(keys[static_cast<std::size_t>(j)].second);
+    for (int j = 0; j < n; ++j) sorted.col(j) = p.col(order[static_cast<std::size_t>(j)]);
     p = sorted;
   }
   graspkit::QuickhullWorkspace<double, 3> workspace;

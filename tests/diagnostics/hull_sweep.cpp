@@ -64,13 +64,6 @@ std::string first_lines(const char* text, int lines) {
 }
 
 /// p plus `noise` times draws of `gauss` in every coordinate (column by column).
-Eigen::MatrixXd with_noise(Eigen::MatrixXd p, double noise, std::normal_distribution<double>& gauss,
-                           std::mt19937& rng) {
-  for (Eigen::Index j = 0; j < p.cols(); ++j)
-    for (Eigen::Index i = 0; i < p.rows(); ++i) p(i, j) += noise * gauss(rng);
-  return p;
-}
-
 void dump_case(const Eigen::MatrixXd& p, bool is_float) {
   FILE* f = std::fopen("sweep_case.bin", "wb");
   if (!f) return;
@@ -182,7 +175,8 @@ int main(int argc, char** argv) {
       for (int d = 2; d <= 5; ++d) {
         const Eigen::MatrixXd g = gt::grid_points(d, d <= 3 ? 5 : 3);
         for (const double noise : {0.0, 1e-13, 1e-11}) {
-          const Eigen::MatrixXd p = with_noise(gt::random_rotation(d, rng) * g, noise, gauss, rng);
+          const Eigen::MatrixXd p =
+              gt::with_gaussian_noise(gt::random_rotation(d, rng) * g, noise, gauss, rng);
           char tag[120];
           std::snprintf(tag, sizeof tag, "grid s%d d%d noise %.0e", s, d, noise);
           run<double, Eigen::Dynamic>(p, tag, &counts);
@@ -194,8 +188,8 @@ int main(int argc, char** argv) {
       char tag[120];
       for (const int k : {4, 6, 8})
         for (const double noise : {0.0, 2e-14, 5e-14, 1e-13, 3e-13, 1e-12}) {
-          const Eigen::MatrixXd p =
-              with_noise(gt::random_rotation(3, rng) * gt::grid_points(3, k), noise, gauss, rng);
+          const Eigen::MatrixXd p = gt::with_gaussian_noise(
+              gt::random_rotation(3, rng) * gt::grid_points(3, k), noise, gauss, rng);
           std::snprintf(tag, sizeof tag, "d3 s%d grid %d noise %.0e", s, k, noise);
           run<double, 3>(p, tag, &counts);
         }
@@ -214,7 +208,7 @@ int main(int argc, char** argv) {
             const double t = 2 * gt::kPi * a / 16;
             p.col(a * 13 + h) << std::cos(t), std::sin(t), -1.0 + 2.0 * h / 12;
           }
-        p = with_noise(gt::random_rotation(3, rng) * p, noise, gauss, rng);
+        p = gt::with_gaussian_noise(gt::random_rotation(3, rng) * p, noise, gauss, rng);
         std::snprintf(tag, sizeof tag, "d3 s%d prism noise %.0e", s, noise);
         run<double, 3>(p, tag, &counts);
       }

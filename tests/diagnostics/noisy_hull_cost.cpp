@@ -38,9 +38,8 @@ int main(int argc, char** argv) {
     Eigen::MatrixXd p;
     if (grid) {
       std::normal_distribution<double> gauss(0, 1);
-      p = gt::random_rotation(d, rng) * gt::grid_points(d, 3);
-      for (Eigen::Index j = 0; j < p.cols(); ++j)
-        for (int i = 0; i < d; ++i) p(i, j) += 1e-13 * gauss(rng);
+      p = gt::with_gaussian_noise(gt::random_rotation(d, rng) * gt::grid_points(d, 3), 1e-13, gauss,
+                                  rng);
     } else {
       p = gt::cube_with_noisy_faces(d, d == 4 ? 80 : 120, rng, 5e-14);
     }

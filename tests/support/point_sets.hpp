@@ -122,6 +122,16 @@ inline Eigen::MatrixXd grid_points(int dim, int k) {
   return p;
 }
 
+/// `p` with Gaussian noise of deviation `noise` added to every coordinate, column by column
+/// (the stream the sweeps and the degenerate tests replay).
+template <typename Rng>
+Eigen::MatrixXd with_gaussian_noise(Eigen::MatrixXd p, double noise,
+                                    std::normal_distribution<double>& gauss, Rng& rng) {
+  for (Eigen::Index j = 0; j < p.cols(); ++j)
+    for (Eigen::Index i = 0; i < p.rows(); ++i) p(i, j) += noise * gauss(rng);
+  return p;
+}
+
 /// `points` followed by `copies` exact duplicates of randomly chosen columns.
 template <typename Rng>
 Eigen::MatrixXd with_duplicates(const Eigen::MatrixXd& points, int copies, Rng& rng) {

@@ -268,11 +268,11 @@ class QuickhullWorkspace {
   void load_and_run(const Eigen::MatrixBase<Derived>& points,
                     const QuickhullOptions<Scalar>& options) {
     engine_.load(points);
-    spatially_ordered_ = false;
-    if (engine_.dim() == 3 && engine_.num_points() >= options.spatial_order_min_points)
-      order_points_spatially(points);
+    const bool ordered =
+        engine_.dim() == 3 && engine_.num_points() >= options.spatial_order_min_points;
+    if (ordered) order_points_spatially(points);
     run_normalized(options);
-    if (spatially_ordered_) restore_input_indices(hull_);
+    if (ordered) restore_input_indices(hull_);
   }
 
   /// Permutes the engine's 3-D points into Morton order; order_[i] is the input column of
@@ -292,7 +292,6 @@ class QuickhullWorkspace {
         x[3 * static_cast<std::size_t>(i) + static_cast<std::size_t>(a)] =
             static_cast<Real>(points(a, from));
     }
-    spatially_ordered_ = true;
   }
 
   /// Maps the point indices of h (and of its subspace hull) from engine order back to the
@@ -1404,11 +1403,11 @@ class QuickhullWorkspace {
       // `hull_sweep grid 64 512` fail on 162 cases, not 40.) The extraction's final check
       // covers it.
       if (fragment && d == 3 && sliver_rules_) {
-        int kept = 0;
-        for (const int v : span_idx_) kept += redundant_[v] ? 0 : 1;
-        if (kept >= d && kept < static_cast<int>(span_idx_.size())) {
-          span_idx_.erase(std::remove_if(span_idx_.begin(), span_idx_.end(),
-                                         [&](int v) { return redundant_[v] != 0; }),
+        const auto dropped = [&](int v) { return redundant_[v] != 0; };
+        const auto kept =
+            std::count_if(span_idx_.begin(), span_idx_.end(), [&](int v) { return !dropped(v); });
+        if (kept >= d && kept < static_cast<std::ptrdiff_t>(span_idx_.size())) {
+          span_idx_.erase(std::remove_if(span_idx_.begin(), span_idx_.end(), dropped),
                           span_idx_.end());
           sliver_rules_used_ = true;
         }
@@ -2952,9 +2951,7 @@ class QuickhullWorkspace {
   Engine engine_;
   Hull hull_;
   int skipped_ = 0;
-  // load_and_run(): whether the engine holds the points in Morton order, order_[i] the input
-  // column of engine point i, and the order's buffers
-  bool spatially_ordered_ = false;
+  // load_and_run() in Morton order: order_[i] is the input column of engine point i
   std::vector<int> order_;
   detail::MortonBuffers order_buffers_;
   std::unique_ptr<QuickhullWorkspace<Scalar, Eigen::Dynamic>> sub_;
