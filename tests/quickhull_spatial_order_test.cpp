@@ -226,6 +226,24 @@ TEST(QuickhullSpatialOrder, ExactFacetsOfCoplanarPointsDoNotDependOnTheOrder) {
   expect_same_hull(ordered, input, 1e-15, "merged cube surface");
 }
 
+TEST(QuickhullSpatialOrder, LongFacetListsAreMappedAndSorted) {
+  // a cylinder's rims: each cap is one facet listing every rim point (5000 each), the lists
+  // that restore_input_indices sorts with std::sort rather than by insertion
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> angle(0, 2 * kPi);
+  Eigen::Matrix3Xd p(3, 10000);
+  for (int j = 0; j < p.cols(); ++j) {
+    const double t = angle(rng);
+    p.col(j) << std::cos(t), std::sin(t), j % 2 ? 1.0 : -1.0;
+  }
+  const auto [ordered, input] = both_orders<double>(p);
+  ASSERT_EQ(ordered.status(), HullStatus::kOk);
+  std::size_t longest = 0;
+  for (const auto& list : ordered.facet_vertices()) longest = std::max(longest, list.size());
+  EXPECT_EQ(longest, 5000u);
+  expect_same_hull(ordered, input, 1e-12, "cylinder rims");
+}
+
 TEST(QuickhullSpatialOrder, NearCoplanarInputGivesAValidHull) {
   // noisy cube surfaces (noise at the tolerance): the merge may group the triangles of a
   // different triangulation differently, so both hulls are checked, not compared facet by

@@ -296,8 +296,9 @@ class QuickhullWorkspace {
 
   /// Maps the point indices of h (and of its subspace hull) from engine order back to the
   /// input's columns, keeping every list sorted.
-  /// O(N + total list length): the vertex list by a pass over marks (a sort of 10^5 vertices
-  /// took 7 % of the sphere's hull), the facet lists by insertion (most have 3 entries).
+  /// O(N + total list length · log): the vertex list by a pass over marks (a sort of 10^5
+  /// vertices took 7 % of the sphere's hull), the facet lists by insertion (most have 3
+  /// entries), or by std::sort when longer (insertion is quadratic in a list's length).
   /// The marks reuse the order's scratch buffer, so a cold workspace touches no more memory.
   template <typename S, int D>
   void restore_input_indices(ConvexHull<S, D>& h) {
@@ -308,6 +309,11 @@ class QuickhullWorkspace {
     for (std::size_t j = 0; j < marks.size(); ++j)
       if (marks[j]) h.vertices_.push_back(static_cast<int>(j));
     for (std::vector<int>& list : h.facet_vertices_) {
+      if (list.size() > 16) {  // a merged facet (a cylinder's cap lists every rim point)
+        for (int& v : list) v = order_[static_cast<std::size_t>(v)];
+        std::sort(list.begin(), list.end());
+        continue;
+      }
       for (std::size_t i = 0; i < list.size(); ++i) {
         const int v = order_[static_cast<std::size_t>(list[i])];
         std::size_t k = i;
