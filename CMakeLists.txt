@@ -82,6 +82,8 @@ function(graspkit_own_target_flags tgt)
       target_compile_options(${tgt} PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all
                                             -fno-omit-frame-pointer)
       target_link_options(${tgt} PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all)
+      # the hull's shortcuts checked against their plain versions (docs/quickhull.md)
+      target_compile_definitions(${tgt} PRIVATE GRASPKIT_QUICKHULL_SELF_CHECK=1)
     endif()
   endif()
 endfunction()

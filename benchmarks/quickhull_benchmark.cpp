@@ -16,13 +16,19 @@
 //                Hull3D_GraspkitInputOrder keeps the input order (no Morton order)
 //   HullMesh_* : full 3-D hull of the vertices of five YCB meshes (../shared/meshes; skipped
 //                with an error message when absent)
+//   HullCylinder_* : full 3-D hull of two rims of N/2 cocircular points each, at random
+//                angles (seed 3) or at the same angles (a prism, as a mesh of a can), the
+//                input on which the Quickhull order is quadratic (docs/quickhull.md,
+//                "Insertion order"); Qhull only up to 8000 points (it takes 8.6 s on 2·10^4)
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <iterator>
 #include <limits>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "graspkit/geometry/origin_query.hpp"
@@ -290,6 +296,51 @@ BENCHMARK(Hull3D_Qhull)->Apply(hull3_args);
 BENCHMARK(Hull3D_Graspkit)->Apply(hull3_args);
 BENCHMARK(Hull3D_GraspkitOneShot)->Apply(hull3_args);
 BENCHMARK(Hull3D_GraspkitInputOrder)->Apply(hull3_args);
+
+// --- cylinders: two rims of cocircular points --------------------------------------------------
+
+const Eigen::Matrix3Xd& cylinder_case(benchmark::State& state) {
+  static std::vector<std::pair<std::pair<int, int>, Eigen::Matrix3Xd>> cache;
+  const int matched = static_cast<int>(state.range(0)), n = static_cast<int>(state.range(1));
+  state.SetLabel(std::string(matched ? "prism_" : "random_rims_") + std::to_string(n));
+  for (const auto& c : cache)
+    if (c.first == std::make_pair(matched, n)) return c.second;
+  std::mt19937 rng{3};
+  cache.emplace_back(
+      std::make_pair(matched, n),
+      graspkit::test::cylinder_rim_points(
+          n,
+          matched ? graspkit::test::CylinderRims::kMatched : graspkit::test::CylinderRims::kRandom,
+          rng));
+  return cache.back().second;
+}
+
+void HullCylinder_Qhull(benchmark::State& state) {
+  const Eigen::Matrix3Xd& p = cylinder_case(state);
+  time_hull(state, [&] { return qhull_facet_count(p); });
+}
+
+void HullCylinder_Graspkit(benchmark::State& state) {
+  const Eigen::Matrix3Xd& p = cylinder_case(state);
+  graspkit::QuickhullWorkspace<double, 3> ws;
+  time_hull(state, [&] { return ws.compute(p).num_facets(); });
+}
+
+void cylinder_args(benchmark::internal::Benchmark* b, bool large) {
+  for (int matched = 0; matched < 2; ++matched) {
+    b->Args({matched, 2000});
+    b->Args({matched, 8000});
+    if (large) b->Args({matched, 100000});
+  }
+  b->Unit(benchmark::kMillisecond);
+}
+
+BENCHMARK(HullCylinder_Qhull)->Apply([](benchmark::internal::Benchmark* b) {
+  cylinder_args(b, false);
+});
+BENCHMARK(HullCylinder_Graspkit)->Apply([](benchmark::internal::Benchmark* b) {
+  cylinder_args(b, true);
+});
 
 // --- 4-D to 6-D noisy cube surfaces (bug B10's family) ----------------------------------------
 // Points on the surface of [-1, 1]^d with noise 1e-13 (~3 tol): the tolerance-based build stops

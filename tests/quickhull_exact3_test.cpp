@@ -111,6 +111,35 @@ TEST(ExactOrient, MixedMagnitudesTakeTheGeneralStage) {
   }
 }
 
+// Four points sharing one coordinate exactly (an axis-aligned face: a box, a cylinder's cap)
+// are coplanar whatever the other differences: the exact stage returns 0 at once. One ulp off
+// in that coordinate, the general stage decides, and both agree with it.
+TEST(ExactOrient, SharedCoordinateIsExactlyCoplanar) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> expo(-8, 8);
+  std::uniform_int_distribution<int> sgn(0, 1);
+  auto mixed = [&] { return (sgn(rng) ? 1.0 : -1.0) * std::pow(10.0, expo(rng)); };
+  int nonzero = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const int axis = trial % 3;
+    double x[4][3];
+    for (int k = 0; k < 4; ++k)
+      for (int i = 0; i < 3; ++i) x[k][i] = mixed();
+    const double shared = mixed();
+    for (int k = 0; k < 4; ++k) x[k][axis] = shared;
+    ASSERT_EQ(detail::orient3d_exact(x[0], x[1], x[2], x[3]), 0) << "trial " << trial;
+    ASSERT_EQ(detail::orient3d_expansion(x[0], x[1], x[2], x[3]), 0) << "trial " << trial;
+    // any of the four moved by one ulp off the shared plane
+    const int moved = (trial / 3) % 4;
+    x[moved][axis] = std::nextafter(shared, trial % 2 ? 1e300 : -1e300);
+    const int want = detail::orient3d_expansion(x[0], x[1], x[2], x[3]);
+    ASSERT_EQ(detail::orient3d_exact(x[0], x[1], x[2], x[3]), want) << "trial " << trial;
+    ASSERT_EQ(detail::orient3d(x[0], x[1], x[2], x[3]), want) << "trial " << trial;
+    nonzero += want != 0 ? 1 : 0;
+  }
+  EXPECT_GT(nonzero, 2900);  // (zero only where the other three are collinear in projection)
+}
+
 TEST(ExactOrient, SignConventionAndAntisymmetry) {
   const double a[3] = {0, 0, 0}, b[3] = {1, 0, 0}, c[3] = {0, 1, 0};
   const double up[3] = {0, 0, 1}, down[3] = {0.3, 0.2, -1e-300}, on[3] = {5, -7, 0};

@@ -230,12 +230,7 @@ TEST(QuickhullSpatialOrder, LongFacetListsAreMappedAndSorted) {
   // a cylinder's rims: each cap is one facet listing every rim point (5000 each), the lists
   // that restore_input_indices sorts with std::sort rather than by insertion
   std::mt19937 rng(29);
-  std::uniform_real_distribution<double> angle(0, 2 * kPi);
-  Eigen::Matrix3Xd p(3, 10000);
-  for (int j = 0; j < p.cols(); ++j) {
-    const double t = angle(rng);
-    p.col(j) << std::cos(t), std::sin(t), j % 2 ? 1.0 : -1.0;
-  }
+  const Eigen::Matrix3Xd p = cylinder_rim_points(10000, CylinderRims::kRandom, rng);
   const auto [ordered, input] = both_orders<double>(p);
   ASSERT_EQ(ordered.status(), HullStatus::kOk);
   std::size_t longest = 0;

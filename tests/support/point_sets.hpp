@@ -88,6 +88,28 @@ Eigen::Matrix3Xd noisy_cube_surface_points(int n, double noise, Rng& rng) {
   return p;
 }
 
+/// The rims of a cylinder, the input on which Quickhull's farthest-point order is quadratic
+/// (docs/quickhull.md, "Insertion order").
+enum class CylinderRims {
+  kRandom,   ///< every point at its own random angle
+  kMatched,  ///< both rims at the angles 2πk/(n/2) (side rectangles: a mesh of a can)
+  kTapered   ///< random angles, radius 0.5 at z = −1 (a truncated cone)
+};
+
+/// `n` points on two circles about the z axis, radius 1 at z = +1 (odd columns) and at
+/// z = −1 (even columns; radius 0.5 for kTapered): n / 2 cocircular points per rim.
+template <typename Rng>
+Eigen::Matrix3Xd cylinder_rim_points(int n, CylinderRims rims, Rng& rng) {
+  std::uniform_real_distribution<double> angle(0, 2 * kPi);
+  Eigen::Matrix3Xd p(3, n);
+  for (int j = 0; j < n; ++j) {
+    const double t = rims == CylinderRims::kMatched ? 2 * kPi * (j / 2) / (n / 2) : angle(rng);
+    const double r = rims == CylinderRims::kTapered && j % 2 == 0 ? 0.5 : 1.0;
+    p.col(j) << r * std::cos(t), r * std::sin(t), j % 2 ? 1.0 : -1.0;
+  }
+  return p;
+}
+
 /// `n` points on the surface of [−1, 1]^dim (exactly coplanar in groups of ~n / 2dim), plus the
 /// 2^dim corners first so that the hull is exactly the cube.
 template <typename Rng>

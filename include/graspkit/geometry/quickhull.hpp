@@ -7,6 +7,8 @@
 #include <iterator>
 #include <limits>
 #include <memory>
+#include <stdexcept>
+#include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -242,6 +244,16 @@ class QuickhullWorkspace {
   /// points may lie outside by more than tol; callers may re-run with the columns in another
   /// order.
   [[nodiscard]] int num_skipped_points() const noexcept { return skipped_; }
+
+  /// Number of simplices the construction of the last compute() created: those of its
+  /// full-dimensional build (the initial simplex and every rebuild included), or of its
+  /// subspace hull for a lower-dimensional input. A deterministic measure of the build's
+  /// work, independent of the machine.
+  /// About 5-6 per hull vertex on 3-D inputs in general position; tests use it to guard
+  /// against quadratic insertion orders (docs/quickhull.md, "Insertion order").
+  [[nodiscard]] long num_simplices_created() const noexcept {
+    return engine_.facets_created() + subspace_created_;
+  }
 
  private:
   template <typename S, int D>
@@ -1242,18 +1254,7 @@ class QuickhullWorkspace {
       if (gvbegin_[g + 1] - gvbegin_[g] <= d || cannot_join(g)) continue;
       over_.clear();
       for_each_joinable_neighbour(g, d, [&](int h) {
-        // their common extreme vertices (d - 1 of them on a proper ridge) and the extreme
-        // vertices of each that the other lacks
-        compare_vertex_lists(g, h, &span_idx_, nullptr);
-        const int m = static_cast<int>(span_idx_.size());
-        if (overlaps && m >= d && facet_spans(span_idx_.data(), m, d, tol)) {
-          over_.push_back(h);
-        } else if (coplanar_within(only_h_, g, d, tol / 2) ||
-                   coplanar_within(only_g_, h, d, tol / 2)) {
-          // one has no vertex more than tol/2 below the other's plane: their ridge is
-          // flat or reflex within tol, so they are not two facets either (bug B13)
-          over_.push_back(h);
-        }
+        if (overlaps_neighbour(g, h, d, tol, overlaps)) over_.push_back(h);
       });
       if (over_.empty()) continue;
       // Greedily, each overlapping neighbour joins if the union still fits one plane.
@@ -1298,6 +1299,69 @@ class QuickhullWorkspace {
     tried_.insert(tried_.end(), failed_.begin(), failed_.end());
     std::sort(tried_.begin(), tried_.end());
     return merged;
+  }
+
+  /// merge_overlapping(): whether adjacent groups g and h overlap (their common extreme
+  /// vertices, d - 1 of them on a proper ridge, span a (d-1)-flat by more than tol; only with
+  /// `overlaps`) or meet at a ridge flat or reflex within tol (the extreme vertices of one
+  /// that the other lacks all within tol/2 below the other's plane, bug B13). Where one
+  /// vertex list is over kLopsided times the other's (a cap of many coplanar vertices and
+  /// the triangles around it), the shorter list's vertices are looked up in the longer one,
+  /// and the longer one's own vertices are tested against the other plane until the first
+  /// one below it. The result is that of comparing the whole lists, in O(short · log long)
+  /// plus the vertices tested, not O(long) per neighbour: merging the lists made the
+  /// cylinder's caps quadratic (docs/quickhull.md, step 6).
+  /// With GRASPKIT_QUICKHULL_SELF_CHECK defined (the sanitizer build of the tests), every
+  /// lookup is checked against the merge, and a difference throws std::logic_error.
+  bool overlaps_neighbour(int g, int h, int d, Real tol, bool overlaps) {
+    const int ng = gvbegin_[g + 1] - gvbegin_[g], nh = gvbegin_[h + 1] - gvbegin_[h];
+    if (std::max(ng, nh) <= kLopsided * std::min(ng, nh))
+      return overlaps_by_merge(g, h, d, tol, overlaps);
+    const bool lookup = overlaps_by_lookup(g, h, d, tol, overlaps);
+#ifdef GRASPKIT_QUICKHULL_SELF_CHECK
+    if (lookup != overlaps_by_merge(g, h, d, tol, overlaps))
+      throw std::logic_error("graspkit::QuickhullWorkspace: the vertex lookup of groups " +
+                             std::to_string(g) + " and " + std::to_string(h) +
+                             " disagrees with the merge of their lists");
+#endif
+    return lookup;
+  }
+
+  /// overlaps_neighbour() by merging the two sorted vertex lists: O(ng + nh).
+  bool overlaps_by_merge(int g, int h, int d, Real tol, bool overlaps) {
+    compare_vertex_lists(g, h, &span_idx_, nullptr);
+    const int m = static_cast<int>(span_idx_.size());
+    if (overlaps && m >= d && facet_spans(span_idx_.data(), m, d, tol)) return true;
+    return coplanar_within(only_h_, g, d, tol / 2) || coplanar_within(only_g_, h, d, tol / 2);
+  }
+
+  /// overlaps_neighbour() by looking the shorter list's vertices up in the longer one.
+  bool overlaps_by_lookup(int g, int h, int d, Real tol, bool overlaps) {
+    const int ng = gvbegin_[g + 1] - gvbegin_[g], nh = gvbegin_[h + 1] - gvbegin_[h];
+    const Real depth = tol / 2;
+    const int big = ng > nh ? g : h, small = ng > nh ? h : g;
+    const int* bb = gv_.data() + gvbegin_[big];
+    const int* be = gv_.data() + gvbegin_[big + 1];
+    const int* sb = gv_.data() + gvbegin_[small];
+    const int* se = gv_.data() + gvbegin_[small + 1];
+    // the common extreme vertices in increasing order, as compare_vertex_lists() gives them,
+    // and the shorter list's own
+    std::vector<int>& only_small = small == g ? only_g_ : only_h_;
+    span_idx_.clear();
+    only_small.clear();
+    for (const int* t = sb; t != se; ++t) {
+      if (redundant_[*t]) continue;
+      (std::binary_search(bb, be, *t) ? span_idx_ : only_small).push_back(*t);
+    }
+    const int m = static_cast<int>(span_idx_.size());
+    if (overlaps && m >= d && facet_spans(span_idx_.data(), m, d, tol)) return true;
+    if (coplanar_within(only_small, big, d, depth)) return true;
+    const long double limit = static_cast<long double>(depth);
+    for (const int* t = bb; t != be; ++t)
+      if (!redundant_[*t] && !std::binary_search(sb, se, *t) &&
+          -group_plane_distance(*t, small, d) > limit)
+        return false;
+    return true;
   }
 
   /// Step 6: merges the sorted vertex lists of groups g and h. only_g_ and only_h_ get the
@@ -2961,6 +3025,7 @@ class QuickhullWorkspace {
   std::vector<int> order_;
   detail::MortonBuffers order_buffers_;
   std::unique_ptr<QuickhullWorkspace<Scalar, Eigen::Dynamic>> sub_;
+  long subspace_created_ = 0;  // num_simplices_created() of the last subspace hull
   // list pools of resize_lists(), one per list of lists so that each list gets its own back
   std::vector<std::vector<int>> spare_vertex_lists_, spare_neighbor_lists_, spare_sub_lists_[2];
   std::shared_ptr<ConvexHull<Scalar, Eigen::Dynamic>> spare_subspace_;  // see release_subspace()
@@ -3016,6 +3081,7 @@ class QuickhullWorkspace {
   unsigned pstamp_ = 0;
   std::vector<int> over_;              // merge_overlapping: a group's overlapping neighbours
   std::vector<int> only_g_, only_h_;   // merge_overlapping: extreme vertices of one group only
+  static constexpr int kLopsided = 8;  // overlaps_neighbour(): list length ratio for lookups
   std::vector<unsigned char> joined_;  // step 6: per group, 1 grew, 2 plane changed this pass
   // join_on_one_hyperplane: per simplex its group, per group its plane, before the joins;
   // the groups that took a join, after them
@@ -3048,6 +3114,8 @@ void QuickhullWorkspace<Scalar, Dim>::run(const QuickhullOptions<Scalar>& option
   const int d = engine_.dim();
   const int n = engine_.num_points();
   skipped_ = 0;
+  engine_.reset_facets_created();
+  subspace_created_ = 0;
   if (n == 0) {
     reset_hull(HullStatus::kEmpty, d, -1, 0);
     return;
@@ -3149,6 +3217,7 @@ void QuickhullWorkspace<Scalar, Dim>::run(const QuickhullOptions<Scalar>& option
   }
   sub_->run(options, tol);
   skipped_ = sub_->skipped_;
+  subspace_created_ = sub_->num_simplices_created();
   if (hull_.subspace_.use_count() > 1) hull_.subspace_.reset();  // a copy of the hull keeps it
   if (!hull_.subspace_) {
     hull_.subspace_ = spare_subspace_ ? std::move(spare_subspace_)

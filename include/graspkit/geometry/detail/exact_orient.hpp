@@ -65,6 +65,10 @@ inline int orient3d_expansion(const double* a, const double* b, const double* c,
 /// from which a, b, c appear clockwise (the right-hand normal (b − a) × (c − a) points away
 /// from d).
 inline int orient3d_exact(const double* a, const double* b, const double* c, const double* d) {
+  // Four points sharing one coordinate exactly (an axis-aligned face: a box, a cylinder's cap)
+  // make a zero column of the difference matrix: coplanar, whatever the other differences.
+  for (int i = 0; i < 3; ++i)
+    if (a[i] == d[i] && b[i] == d[i] && c[i] == d[i]) return 0;
   // Fast exact stage: when the nine differences x − d are exact doubles (points sharing
   // exponents, exactly coplanar facets of meshes and grids), the determinant is the six
   // Leibniz terms of the 3 x 3 difference matrix.

@@ -41,6 +41,10 @@ class QuickhullEngine {
 
   int dim() const { return Dim == Eigen::Dynamic ? d_ : Dim; }
   int num_points() const { return n_; }
+  /// Facets allocated since reset_facets_created(): the simplices of every construction, a
+  /// measure of the build's work.
+  long facets_created() const { return facets_created_; }
+  void reset_facets_created() { facets_created_ = 0; }
   const Real* point(int i) const { return pts_.data() + static_cast<std::ptrdiff_t>(i) * dim(); }
   /// The packed d x n point coordinates (column-major), as taken by accurate_null_vector().
   const Real* points_data() const { return pts_.data(); }
@@ -230,6 +234,18 @@ class QuickhullEngine {
   /// signs and planes: each non-pivot point goes to the first initial facet it is exactly
   /// above, then Quickhull runs until no facet has an outside point. False if an insertion
   /// failed (a horizon that did not close).
+  ///
+  /// The facets with outside points are taken last in, first out (the newest first, which
+  /// keeps consecutive insertions next to each other on the surface), each with its farthest
+  /// point. In 3-D that order has quadratic cases: on two parallel rims of cocircular points
+  /// (a cylinder), it refines one rim over an arc while the other keeps a single vertex
+  /// there, so the side becomes a fan of triangles to that vertex, and each point of the
+  /// other rim then deletes and rebuilds nearly the whole fan (126 new triangles per point
+  /// at 2·10^4 points, 600 at 10^5). So once a 3-D build has made more than kFanFactor new
+  /// facets per point inserted (plus kFanSlack), finish_in_random_order() inserts the
+  /// remaining outside points in a fixed pseudo-random order, whose expected work is
+  /// O(n log n) on any input (Clarkson and Shor 1989). Ordinary inputs make about 5-6 new
+  /// triangles per point and never switch (docs/quickhull.md, "Insertion order").
   bool finish_exact_build() {
     const int d = dim();
     for (int q = 0; q < n_; ++q) {
@@ -243,6 +259,7 @@ class QuickhullEngine {
     }
     for (int f = 0; f <= d; ++f)
       if (fhead_[f] >= 0) pending_.push_back(f);
+    long inserted = 0, created = 0;
     while (!pending_.empty()) {
       const int f0 = pending_.back();
       pending_.pop_back();
@@ -252,10 +269,59 @@ class QuickhullEngine {
         pending_.clear();
         return false;
       }
+      ++inserted;
+      created += static_cast<long>(newf_.size());
+      if (d == 3 && created > kFanFactor * inserted + kFanSlack) {
+        if (!finish_in_random_order()) return false;
+        break;
+      }
     }
     exact_ = true;
     sort_exact_facets();
     return true;
+  }
+
+  /// finish_exact_build() in a pseudo-random order: every point still outside is taken once,
+  /// in an order fixed by the input (a Fisher-Yates shuffle of the outside lists in facet
+  /// order, driven by splitmix64 from a constant seed, so the same on every platform), and
+  /// inserted if it is still outside then, over the facet that holds it (powner_). Any point
+  /// exactly above a facet can be inserted: the exact signs make the visible set, and a point
+  /// of a deleted facet's list that is above no new facet is inside the new hull, whichever
+  /// point was inserted (the segment from the deleted facet to it leaves the new hull through
+  /// a new facet). False if an insertion failed.
+  bool finish_in_random_order() {
+    powner_.assign(static_cast<std::size_t>(n_), -1);
+    shuffled_.clear();
+    for (int f = 0; f < facet_capacity(); ++f) {
+      if (!falive_[f]) continue;
+      for (int q = fhead_[f]; q >= 0; q = pnext_[q]) {
+        powner_[static_cast<std::size_t>(q)] = f;
+        shuffled_.push_back(q);
+      }
+    }
+    std::uint64_t state = 0x9E3779B97F4A7C15ull;
+    for (std::size_t i = shuffled_.size(); i > 1; --i) {
+      // splitmix64, then a draw in [0, i) from its high 32 bits by a multiply and shift (i
+      // is below 2^31; the bias, below i / 2^32, does not matter for an insertion order)
+      state += 0x9E3779B97F4A7C15ull;
+      std::uint64_t z = state;
+      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+      z ^= z >> 31;
+      const std::size_t j = static_cast<std::size_t>(((z >> 32) * i) >> 32);
+      std::swap(shuffled_[i - 1], shuffled_[j]);
+    }
+    track_owners_ = true;
+    bool ok = true;
+    for (const int q : shuffled_) {
+      const int f = powner_[static_cast<std::size_t>(q)];
+      if (f < 0) continue;
+      ok = dim() == 3 ? insert_exact3(q, f) : insert_exact_nd(q, f);
+      pending_.clear();  // (commit_exact() files the new facets with points; not used here)
+      if (!ok) break;
+    }
+    track_owners_ = false;
+    return ok;
   }
 
   /// Whether input point q is one of the d + 1 pivots of compute_rank().
@@ -463,14 +529,17 @@ class QuickhullEngine {
       falive_[f] = 0;
       for (int q = fhead_[f]; q >= 0;) {
         const int next = pnext_[q];
+        int owner = -1;
         if (q != p) {
           const Real* xq = point(q);
           for (const int nf : newf_)
             if (above_exact(nf, xq)) {
               push_outside(nf, q, distance(nf, xq));
+              owner = nf;
               break;
             }
         }
+        if (track_owners_) powner_[static_cast<std::size_t>(q)] = owner;
         q = next;
       }
       fhead_[f] = -1;
@@ -952,6 +1021,7 @@ class QuickhullEngine {
 
   int alloc_facet() {
     const int d = dim();
+    ++facets_created_;
     int f;
     if (!free_.empty()) {
       f = free_.back();
@@ -1618,6 +1688,7 @@ class QuickhullEngine {
   static constexpr double kContainmentBudget = 1 << 22;  // of defer_outside_points()
   int stamp_ = 0;
   int skipped_ = 0;
+  long facets_created_ = 0;
   bool dirty_ = false;
   bool exact_ = false;
   bool stop_before_merging_ = false;  // set_stop_before_merging()
@@ -1639,6 +1710,13 @@ class QuickhullEngine {
   std::vector<Real> fvd_;
   std::vector<unsigned char> fdel_, falive_;
   std::vector<int> free_, pending_;
+  // finish_exact_build(): the order switches to finish_in_random_order() past kFanFactor new
+  // facets per point inserted (plus kFanSlack); there, per point the facet whose outside
+  // list holds it (-1: none, kept by commit_exact() while track_owners_), and the order
+  static constexpr long kFanFactor = 16;
+  static constexpr long kFanSlack = 4096;
+  bool track_owners_ = false;
+  std::vector<int> powner_, shuffled_;
   // points
   std::vector<int> pnext_;
   std::vector<int> vstamp_;   // per point: stamp_ of the last insertion that visited it
