@@ -17,9 +17,10 @@
 //   HullMesh_* : full 3-D hull of the vertices of five YCB meshes (../shared/meshes; skipped
 //                with an error message when absent)
 //   HullCylinder_* : full 3-D hull of two rims of N/2 cocircular points each, at random
-//                angles (seed 3) or at the same angles (a prism, as a mesh of a can), the
-//                input on which the Quickhull order is quadratic (docs/quickhull.md,
-//                "Insertion order"); Qhull only up to 8000 points (it takes 8.6 s on 2·10^4)
+//                angles (seed 3), at the same angles (a prism, as a mesh of a can), or at
+//                random angles under a rotation; the input on which the Quickhull order is
+//                quadratic (docs/quickhull.md, "Insertion order"); Qhull only up to 8000
+//                points (it takes 8.6 s on 2·10^4)
 
 #include <benchmark/benchmark.h>
 
@@ -299,19 +300,24 @@ BENCHMARK(Hull3D_GraspkitInputOrder)->Apply(hull3_args);
 
 // --- cylinders: two rims of cocircular points --------------------------------------------------
 
+/// Kind 0: random rims, 1: rims at matched angles (a prism), 2: the random rims under a
+/// random rotation (seed 4), whose caps are coplanar only up to rounding.
 const Eigen::Matrix3Xd& cylinder_case(benchmark::State& state) {
   static std::vector<std::pair<std::pair<int, int>, Eigen::Matrix3Xd>> cache;
-  const int matched = static_cast<int>(state.range(0)), n = static_cast<int>(state.range(1));
-  state.SetLabel(std::string(matched ? "prism_" : "random_rims_") + std::to_string(n));
+  const int kind = static_cast<int>(state.range(0)), n = static_cast<int>(state.range(1));
+  const char* names[] = {"random_rims_", "prism_", "rotated_random_rims_"};
+  state.SetLabel(names[kind] + std::to_string(n));
   for (const auto& c : cache)
-    if (c.first == std::make_pair(matched, n)) return c.second;
+    if (c.first == std::make_pair(kind, n)) return c.second;
   std::mt19937 rng{3};
-  cache.emplace_back(
-      std::make_pair(matched, n),
-      graspkit::test::cylinder_rim_points(
-          n,
-          matched ? graspkit::test::CylinderRims::kMatched : graspkit::test::CylinderRims::kRandom,
-          rng));
+  Eigen::Matrix3Xd p = graspkit::test::cylinder_rim_points(
+      n, kind == 1 ? graspkit::test::CylinderRims::kMatched : graspkit::test::CylinderRims::kRandom,
+      rng);
+  if (kind == 2) {
+    std::mt19937 rot{4};
+    p = graspkit::test::random_rotation(3, rot) * p;
+  }
+  cache.emplace_back(std::make_pair(kind, n), std::move(p));
   return cache.back().second;
 }
 
@@ -327,10 +333,10 @@ void HullCylinder_Graspkit(benchmark::State& state) {
 }
 
 void cylinder_args(benchmark::internal::Benchmark* b, bool large) {
-  for (int matched = 0; matched < 2; ++matched) {
-    b->Args({matched, 2000});
-    b->Args({matched, 8000});
-    if (large) b->Args({matched, 100000});
+  for (int kind = 0; kind < 3; ++kind) {
+    b->Args({kind, 2000});
+    b->Args({kind, 8000});
+    if (large) b->Args({kind, 100000});
   }
   b->Unit(benchmark::kMillisecond);
 }

@@ -5,12 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
 #include <cmath>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "graspkit/geometry/detail/exact_orient.hpp"
+#include "graspkit/geometry/detail/exact_orient_nd.hpp"
 #include "graspkit/geometry/quickhull.hpp"
 #include "support/point_sets.hpp"
 
@@ -138,6 +140,40 @@ TEST(ExactOrient, SharedCoordinateIsExactlyCoplanar) {
     nonzero += want != 0 ? 1 : 0;
   }
   EXPECT_GT(nonzero, 2900);  // (zero only where the other three are collinear in projection)
+}
+
+// Coplanar points moved off their plane by rounding (a rotated face): the double filter
+// cannot decide them, the double-double stage of orient3d_exact can; every sign agrees with
+// the plain expansion, and the exactly coplanar (unrotated) copies give 0.
+TEST(ExactOrient, RoundedRotatedFacesAgreeWithTheExpansion) {
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int nonzero = 0, decided = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const Eigen::Matrix3d r = random_rotation(3, rng);
+    const double z = u(rng);
+    double x[4][3], y[4][3];
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector3d p(u(rng), u(rng), z);
+      const Eigen::Vector3d q = r * p;
+      for (int i = 0; i < 3; ++i) {
+        x[k][i] = p(i);
+        y[k][i] = q(i);
+      }
+    }
+    ASSERT_EQ(detail::orient3d_exact(x[0], x[1], x[2], x[3]), 0) << "trial " << trial;
+    const int want = detail::orient3d_expansion(y[0], y[1], y[2], y[3]);
+    ASSERT_EQ(detail::orient3d_exact(y[0], y[1], y[2], y[3]), want) << "trial " << trial;
+    ASSERT_EQ(detail::orient3d(y[0], y[1], y[2], y[3]), want) << "trial " << trial;
+    // the double-double stage, where it decides, decides right
+    const double* rows[4] = {y[0], y[1], y[2], y[3]};
+    const int dd = detail::ExactOrientation::dd_filtered_sign(3, rows);
+    if (dd != 0) ASSERT_EQ(dd, want) << "trial " << trial;
+    nonzero += want != 0 ? 1 : 0;
+    decided += dd != 0 ? 1 : 0;
+  }
+  EXPECT_GT(nonzero, 3900);  // rounding moved the rotated quadruples off their plane
+  EXPECT_GT(decided, 3900);  // and the double-double stage decides them (4000 of 4000 here)
 }
 
 TEST(ExactOrient, SignConventionAndAntisymmetry) {

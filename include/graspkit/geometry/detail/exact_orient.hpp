@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "graspkit/geometry/detail/double_double.hpp"
+#include "graspkit/geometry/detail/exact_orient_nd.hpp"
 
 // The exact sign of the 3-D orientation determinant of four double points, with a floating-point
 // filter. The idea (a floating-point evaluation with a forward error bound, exact arithmetic
@@ -61,14 +62,23 @@ inline int expansion_add_det3(double* e, int m, double sign, const double* r0, c
 inline int orient3d_expansion(const double* a, const double* b, const double* c, const double* d);
 
 /// Exact sign of det[a − d; b − d; c − d] (rows), i.e. of the 4 x 4 determinant with rows
-/// (x, 1): +1, 0 or −1. It is positive when d lies on the side of the plane through a, b, c
-/// from which a, b, c appear clockwise (the right-hand normal (b − a) × (c − a) points away
-/// from d).
+/// (x, 1): +1, 0 or −1. Stages, cheapest first: a coordinate shared by all four points (0),
+/// a double-double evaluation with an error bound, the six Leibniz terms of exact
+/// differences, and the 24 terms of the 4 x 4 determinant (orient3d_expansion()). It is positive
+/// when d lies on the side of the plane through a, b, c from which a, b, c appear clockwise (the
+/// right-hand normal (b − a) × (c − a) points away from d).
 inline int orient3d_exact(const double* a, const double* b, const double* c, const double* d) {
   // Four points sharing one coordinate exactly (an axis-aligned face: a box, a cylinder's cap)
   // make a zero column of the difference matrix: coplanar, whatever the other differences.
   for (int i = 0; i < 3; ++i)
     if (a[i] == d[i] && b[i] == d[i] && c[i] == d[i]) return 0;
+  // The double-double evaluation with its rigorous bound (ExactOrientation::dd_filtered_sign,
+  // shared with the d-D predicate) decides the determinants that rounding pushed off zero,
+  // such as those of a rotated face's points: about 250 flops against several thousand for
+  // the expansions below.
+  const double* rows[4] = {a, b, c, d};
+  const int dd = ExactOrientation::dd_filtered_sign(3, rows);
+  if (dd != 0) return dd;
   // Fast exact stage: when the nine differences x − d are exact doubles (points sharing
   // exponents, exactly coplanar facets of meshes and grids), the determinant is the six
   // Leibniz terms of the 3 x 3 difference matrix.
