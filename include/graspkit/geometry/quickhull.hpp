@@ -249,8 +249,9 @@ class QuickhullWorkspace {
   /// full-dimensional build (the initial simplex and every rebuild included), or of its
   /// subspace hull for a lower-dimensional input. A deterministic measure of the build's
   /// work, independent of the machine.
-  /// About 5-6 per hull vertex on 3-D inputs in general position; tests use it to guard
-  /// against quadratic insertion orders (docs/quickhull.md, "Insertion order").
+  /// About 6 per point inserted on 3-D inputs in general position (6.1 per point on a
+  /// sphere, where every point is a vertex); tests use it to guard against quadratic
+  /// insertion orders (docs/quickhull.md, "Insertion order").
   [[nodiscard]] long num_simplices_created() const noexcept {
     return engine_.facets_created() + subspace_created_;
   }

@@ -10,7 +10,9 @@
 // filter. The idea (a floating-point evaluation with a forward error bound, exact arithmetic
 // only when the sign is in doubt) is Shewchuk's, "Adaptive Precision Floating-Point Arithmetic
 // and Fast Robust Geometric Predicates" (1997); the exact stage here is a plain expansion sum
-// of the 24 Leibniz terms of the 4 x 4 determinant, not his adaptive stages. Exact as long as
+// of the 24 Leibniz terms of the 4 x 4 determinant, not his adaptive stages, after two cheaper
+// ones (a shared coordinate, and a double-double evaluation with an error bound; see
+// orient3d_exact()). Exact as long as
 // no product of three coordinates (or the rounding error of one) underflows: every nonzero
 // coordinate above ~1e-90 in magnitude, far beyond the scales the hull supports. Needs IEEE
 // double arithmetic with round-to-nearest (no -ffast-math, no x87 extended precision), as
