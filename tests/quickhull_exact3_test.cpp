@@ -168,7 +168,9 @@ TEST(ExactOrient, RoundedRotatedFacesAgreeWithTheExpansion) {
     // the double-double stage, where it decides, decides right
     const double* rows[4] = {y[0], y[1], y[2], y[3]};
     const int dd = detail::ExactOrientation::dd_filtered_sign(3, rows);
-    if (dd != 0) ASSERT_EQ(dd, want) << "trial " << trial;
+    if (dd != 0) {
+      ASSERT_EQ(dd, want) << "trial " << trial;
+    }
     nonzero += want != 0 ? 1 : 0;
     decided += dd != 0 ? 1 : 0;
   }
