@@ -1318,7 +1318,8 @@ class QuickhullWorkspace {
     const int ng = gvbegin_[g + 1] - gvbegin_[g], nh = gvbegin_[h + 1] - gvbegin_[h];
     if (std::max(ng, nh) <= kLopsided * std::min(ng, nh))
       return overlaps_by_merge(g, h, d, tol, overlaps);
-    const bool lookup = overlaps_by_lookup(g, h, d, tol, overlaps);
+    const bool lookup = ng > nh ? overlaps_by_lookup(g, h, d, tol, overlaps)
+                                : overlaps_by_lookup(h, g, d, tol, overlaps);
 #ifdef GRASPKIT_QUICKHULL_SELF_CHECK
     if (lookup != overlaps_by_merge(g, h, d, tol, overlaps))
       throw std::logic_error("graspkit::QuickhullWorkspace: the vertex lookup of groups " +
@@ -1336,18 +1337,17 @@ class QuickhullWorkspace {
     return coplanar_within(only_h_, g, d, tol / 2) || coplanar_within(only_g_, h, d, tol / 2);
   }
 
-  /// overlaps_neighbour() by looking the shorter list's vertices up in the longer one.
-  bool overlaps_by_lookup(int g, int h, int d, Real tol, bool overlaps) {
-    const int ng = gvbegin_[g + 1] - gvbegin_[g], nh = gvbegin_[h + 1] - gvbegin_[h];
+  /// overlaps_neighbour() by looking the vertices of the group with the shorter list, `small`,
+  /// up in the longer list of `big` (the test is symmetric in the two groups).
+  bool overlaps_by_lookup(int big, int small, int d, Real tol, bool overlaps) {
     const Real depth = tol / 2;
-    const int big = ng > nh ? g : h, small = ng > nh ? h : g;
     const int* bb = gv_.data() + gvbegin_[big];
     const int* be = gv_.data() + gvbegin_[big + 1];
     const int* sb = gv_.data() + gvbegin_[small];
     const int* se = gv_.data() + gvbegin_[small + 1];
     // the common extreme vertices in increasing order, as compare_vertex_lists() gives them,
     // and the shorter list's own
-    std::vector<int>& only_small = small == g ? only_g_ : only_h_;
+    std::vector<int>& only_small = only_g_;
     span_idx_.clear();
     only_small.clear();
     for (const int* t = sb; t != se; ++t) {

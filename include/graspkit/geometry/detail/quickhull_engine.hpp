@@ -281,7 +281,7 @@ class QuickhullEngine {
     return true;
   }
 
-  /// finish_exact_build() in a pseudo-random order: every point still outside is taken once,
+  /// finish_exact_build() in 3-D in a pseudo-random order: every point still outside is taken once,
   /// in an order fixed by the input (a Fisher-Yates shuffle of the outside lists in facet
   /// order, driven by splitmix64 from a constant seed, so the same on every platform), and
   /// inserted if it is still outside then, over the facet that holds it (powner_). Any point
@@ -316,7 +316,7 @@ class QuickhullEngine {
     for (const int q : shuffled_) {
       const int f = powner_[static_cast<std::size_t>(q)];
       if (f < 0) continue;
-      ok = dim() == 3 ? insert_exact3(q, f) : insert_exact_nd(q, f);
+      ok = insert_exact3(q, f);
       pending_.clear();  // (commit_exact() files the new facets with points; not used here)
       if (!ok) break;
     }
